@@ -1,0 +1,60 @@
+# drumseg: the Makefile wraps CMake and the study; see README.md.
+#   make                 set up, build, run studies/reduced.yaml into out/reduced/ with figures
+#   make test            set up, build, run the whole test suite (ctest)
+#   make study STUDY=studies/X.yaml   run any study into out/X/
+#   make paper           the full paper study (studies/paper.yaml)
+#   make bed STUDY=...   only the settled beds of a study
+#   make bench           engine speed (particle-steps/s), beside LAMMPS on the same drum
+#   make clean           remove build/ (out/ is kept; `make distclean` removes it too)
+# make -jN runs N independent runs of a study at once.
+
+BUILD  ?= build
+STUDY  ?= studies/reduced.yaml
+OUT    ?= out/$(basename $(notdir $(STUDY)))
+CMAKE_FLAGS ?=
+DRUMSEG := $(BUILD)/drumseg
+NPROC  := $(shell nproc 2>/dev/null || echo 2)
+
+.PHONY: all deps configure build test study paper bed bench status clean distclean
+
+all: study
+
+deps:
+	@.setup/deps.sh build
+
+$(BUILD)/CMakeCache.txt: | deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+
+configure: deps $(BUILD)/CMakeCache.txt
+
+build: configure
+	cmake --build $(BUILD) -j$(NPROC)
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j$(NPROC)
+
+# The study: `drumseg plan` writes one make target per bed, run, analysis and figure.
+study: build
+	@test -x $(DRUMSEG) || { echo "drumseg: $(DRUMSEG) was not built" >&2; exit 1; }
+	$(DRUMSEG) plan $(STUDY) --out $(OUT)
+	$(MAKE) -f $(OUT)/study.mk all
+
+bed: build
+	$(DRUMSEG) plan $(STUDY) --out $(OUT)
+	$(MAKE) -f $(OUT)/study.mk beds
+
+status: build
+	$(DRUMSEG) status $(STUDY) --out $(OUT)
+
+paper:
+	$(MAKE) study STUDY=studies/paper.yaml
+
+bench: build
+	@.setup/deps.sh bench
+	.setup/bench.sh $(DRUMSEG)
+
+clean:
+	rm -rf $(BUILD)
+
+distclean: clean
+	rm -rf out

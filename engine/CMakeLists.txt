@@ -1,0 +1,6 @@
+# DEM engine: particles, contact law, drum walls, neighbour search, integrator, filling.
+# Knows no files, YAML, HDF5 or VTK.
+file(GLOB ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(drumseg_engine STATIC ${ENGINE_SOURCES})
+target_include_directories(drumseg_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(drumseg_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -1,0 +1,32 @@
+# The study driver: YAML -> run plan -> engine runs -> HDF5 -> analysis -> figures.
+# analysis/ and imaging/ are parts of the one drumseg_study library.
+file(GLOB STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER STUDY_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+file(GLOB ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/*.cpp)
+file(GLOB IMAGING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/imaging/*.cpp)
+
+# analysis/ is pure computation on arrays (Eigen only), testable on its own.
+add_library(drumseg_analysis_obj OBJECT ${ANALYSIS_SOURCES})
+target_include_directories(drumseg_analysis_obj PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(drumseg_analysis_obj PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+
+add_library(drumseg_imaging_obj OBJECT ${IMAGING_SOURCES})
+target_include_directories(drumseg_imaging_obj PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(drumseg_imaging_obj PUBLIC drumseg_analysis_obj drumseg_render)
+
+add_library(drumseg_study STATIC ${STUDY_SOURCES}
+  $<TARGET_OBJECTS:drumseg_analysis_obj> $<TARGET_OBJECTS:drumseg_imaging_obj>)
+target_include_directories(drumseg_study PUBLIC ${PROJECT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(drumseg_study PRIVATE
+  DRUMSEG_VERSION="${PROJECT_VERSION}" DRUMSEG_GIT_REVISION="${DRUMSEG_GIT_REVISION}"
+  DRUMSEG_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
+target_link_libraries(drumseg_study PUBLIC drumseg_engine drumseg_render yaml-cpp
+  ${HDF5_LIBRARIES} Eigen3::Eigen OpenMP::OpenMP_CXX)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+  add_executable(drumseg main.cpp)
+  # OSMesa before VTK on the link line; the GLX stand-ins exported from the executable.
+  target_link_libraries(drumseg PRIVATE drumseg_render_gl ${OSMESA_LIBRARY} drumseg_study)
+  set_target_properties(drumseg PROPERTIES ENABLE_EXPORTS ON
+    RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endif()

@@ -1,0 +1,28 @@
+# GoogleTest suites mirror the source tree: one test binary per folder.
+include(GoogleTest)
+
+function(drumseg_test_binary name dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(${name} ${srcs})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    DRUMSEG_SOURCE_DIR="${PROJECT_SOURCE_DIR}" DRUMSEG_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200)
+endfunction()
+
+drumseg_test_binary(engine_tests engine drumseg_engine)
+drumseg_test_binary(analysis_tests study/analysis drumseg_analysis_obj)
+if(TARGET drumseg_render_gl)
+  drumseg_test_binary(render_tests render drumseg_render_gl ${OSMESA_LIBRARY} drumseg_render)
+  drumseg_test_binary(imaging_tests study/imaging drumseg_render_gl ${OSMESA_LIBRARY}
+    drumseg_imaging_obj drumseg_analysis_obj drumseg_render)
+  drumseg_test_binary(study_tests study drumseg_render_gl ${OSMESA_LIBRARY} drumseg_study)
+  foreach(t render_tests imaging_tests study_tests)
+    if(TARGET ${t})
+      set_target_properties(${t} PROPERTIES ENABLE_EXPORTS ON)
+    endif()
+  endforeach()
+endif()
