@@ -6,7 +6,7 @@
 # As root it runs apt-get; otherwise it prints the exact command and exits 1.
 set -eu
 want=(g++ make cmake pkg-config libeigen3-dev libhdf5-dev hdf5-tools libvtk9-dev libosmesa6-dev
-      libyaml-cpp-dev libgtest-dev)
+      libyaml-cpp-dev libgtest-dev libcli11-dev)
 if [ "${1:-build}" = bench ]; then want+=(lammps openmpi-bin); fi
 
 missing=()
