@@ -1,0 +1,66 @@
+// Weighted Lacey mixing index on a square grid over the drum cross-section (paper eqs. 8-10,
+// Fig. 4), and the classical Lacey index from the same cells.
+//
+// Definitions used (all sums over the cells that are used, see below):
+//   e_p   = (d_p / dSmallRef)^3          equivalent small particles of particle p (paper: "the
+//                                        equivalent number ratio ... is the cube of the diameter
+//                                        ratio"); a small bead of diameter dSmallRef counts 1.
+//   N_i   = sum_{p in cell i} e_p        equivalent small particles in cell i (eq. 10)
+//   a_i   = sum_{p small, in i} e_p / N_i
+//                                        small-particle VOLUME fraction of cell i (e_p is
+//                                        proportional to the bead volume)
+//   k_i   = N_i / N, N = sum_i N_i       weight of cell i (eq. 10); k = sum_i k_i = 1 (eq. 9)
+//   abar  = sum_i N_i a_i / N            overall small-particle volume fraction of the used
+//                                        cells (so abar is the k-weighted mean of a_i)
+//   M     = sqrt( sum_i k_i (a_i - abar)^2 / k )      eq. 8 with the square the print lost.
+// M is the weighted standard deviation of the cell small-particle fraction: 0 for a perfect mix
+// (every cell at abar), up to sqrt(abar (1 - abar)) for full segregation (every cell pure).
+// Lower M = better mixed.
+//
+// Classical Lacey (Lacey 1954), from the same used cells, unweighted over cells:
+//   s^2   = (1/n_c) sum_i (a_i - abar)^2   n_c = cellsUsed
+//   s0^2  = abar (1 - abar)                fully segregated
+//   sR^2  = abar (1 - abar) / nbar         random mixture, nbar = N / n_c the mean number of
+//                                          equivalent small particles per used cell
+//   lacey = (s0^2 - s^2) / (s0^2 - sR^2)   0 = segregated, ~1 = random (can exceed 1 slightly
+//                                          by chance). NaN when s0^2 - sR^2 <= 0 (one species
+//                                          only, or nbar <= 1): undefined there.
+//
+// Grid: cells of side cellSize_m with a corner at (-R, -R), covering the square [-R, R]^2
+// (ceil(2R / cellSize) cells per side). A particle belongs to the cell of its centre. A cell is
+// used when N_i >= minOccupancy; cells below that (near the free surface and the wall, mostly
+// empty) are skipped, as the paper's grid keeps only cells inside the bed.
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include <Eigen/Core>
+
+namespace drumseg::analysis {
+
+// Square grid over the drum cross-section (x-y plane, drum centre at the origin).
+struct MixingGrid {
+  double cellSize_m = 0.01;          // side of a square cell (paper Fig. 4)
+  double minOccupancy = 10.0;        // cells with fewer equivalent small particles are skipped
+};
+
+struct MixingResult {
+  double weightedLacey = 0;   // M = sqrt( sum k_i (a_i - abar)^2 / sum k_i ), eqs. 8-10
+  double lacey = 0;           // (s0^2 - s^2) / (s0^2 - sR^2), classical Lacey
+  double smallFraction = 0;   // abar: overall small-particle volume fraction
+  int cellsUsed = 0;
+};
+
+// xy: particle centres projected on the cross-section; diameter_m: each particle's diameter;
+// isSmall: 1 for the small species; dSmallRef_m: the diameter that defines one "equivalent small
+// particle" (a particle counts (d/dSmallRef)^3 equivalents).
+// Throws std::invalid_argument for spans of different sizes, a non-positive radius, reference
+// diameter or cell size, a negative minOccupancy, an isSmall value other than 0/1, or a centre
+// outside the square [-R, R]^2 (naming the particle index and its position).
+// With no used cell, every field is 0 except lacey (NaN).
+MixingResult mixingIndex(std::span<const Eigen::Vector2d> xy, std::span<const double> diameter_m,
+                         std::span<const std::uint8_t> isSmall, double drumRadius_m,
+                         double dSmallRef_m, const MixingGrid& grid);
+
+}  // namespace drumseg::analysis
