@@ -51,7 +51,7 @@ paper:
 
 bench: build
 	@.setup/deps.sh bench
-	.setup/bench.sh $(DRUMSEG)
+	.bench/run.sh $(DRUMSEG)
 
 clean:
 	rm -rf $(BUILD)
