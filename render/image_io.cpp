@@ -1,0 +1,260 @@
+#include "render/image_io.h"
+
+#include <vtkCommand.h>
+#include <vtkDataArray.h>
+#include <vtkErrorCode.h>
+#include <vtkExecutive.h>
+#include <vtkImageData.h>
+#include <vtkImageReader2.h>
+#include <vtkJPEGReader.h>
+#include <vtkNew.h>
+#include <vtkPNGReader.h>
+#include <vtkPNGWriter.h>
+#include <vtkPointData.h>
+#include <vtkSmartPointer.h>
+#include <vtkType.h>
+
+#include <array>
+#include <cstring>
+#include <iterator>
+#include <fstream>
+#include <system_error>
+
+namespace drumseg::render {
+
+Image::Image(int width_, int height_, int channels_, std::uint8_t fill)
+    : width(width_), height(height_), channels(channels_) {
+  if (width_ < 0 || height_ < 0 || channels_ < 1 || channels_ > 4) {
+    throw std::invalid_argument("Image: width " + std::to_string(width_) + ", height " +
+                                std::to_string(height_) + ", channels " +
+                                std::to_string(channels_) +
+                                " (need width, height >= 0 and channels in 1-4)");
+  }
+  pixels.assign(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_) *
+                    static_cast<std::size_t>(channels_),
+                fill);
+}
+
+namespace {
+
+// Collects VTK error and warning messages of one reader or writer instead of letting them go to
+// VTK's output window (stderr): an object with an ErrorEvent observer does not print.
+class MessageCollector : public vtkCommand {
+ public:
+  static MessageCollector* New() { return new MessageCollector; }
+  void Execute(vtkObject*, unsigned long event, void* callData) override {
+    std::string text = callData ? static_cast<const char*>(callData) : "";
+    while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+    // VTK prefixes "ERROR: In <source file>, line N\n<class> (<address>): "; keep the last line.
+    if (auto nl = text.rfind('\n'); nl != std::string::npos) text = text.substr(nl + 1);
+    if (auto colon = text.find("): "); colon != std::string::npos) text = text.substr(colon + 3);
+    (event == vtkCommand::ErrorEvent ? errors : warnings).push_back(text);
+  }
+  std::vector<std::string> errors;
+  std::vector<std::string> warnings;
+};
+
+std::string joined(const std::vector<std::string>& messages) {
+  std::string out;
+  for (const auto& m : messages) out += (out.empty() ? "" : "; ") + m;
+  return out;
+}
+
+const std::string kPngSignature("\x89PNG\r\n\x1a\n", 8);
+
+std::string fileContents(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in.good() && !in.eof()) throw ImageError(path, "read error");
+  return data;
+}
+
+std::uint32_t crc32(const unsigned char* data, std::size_t n, std::uint32_t crc = 0xFFFFFFFFu) {
+  static const auto table = [] {
+    std::array<std::uint32_t, 256> t{};
+    for (std::uint32_t i = 0; i < 256; ++i) {
+      std::uint32_t c = i;
+      for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      t[i] = c;
+    }
+    return t;
+  }();
+  for (std::size_t i = 0; i < n; ++i) crc = table[(crc ^ data[i]) & 0xFFu] ^ (crc >> 8);
+  return crc;
+}
+
+// Walks the PNG chunks (length, type, data, CRC) up to IEND; returns what is wrong, or "".
+std::string pngStructureProblem(const std::string& file) {
+  const auto* bytes = reinterpret_cast<const unsigned char*>(file.data());
+  auto be32 = [&](std::size_t at) {
+    return (std::uint32_t{bytes[at]} << 24) | (std::uint32_t{bytes[at + 1]} << 16) |
+           (std::uint32_t{bytes[at + 2]} << 8) | std::uint32_t{bytes[at + 3]};
+  };
+  std::size_t at = kPngSignature.size();
+  bool sawHeader = false, sawData = false;
+  while (true) {
+    if (at + 8 > file.size()) return "truncated after " + std::to_string(at) + " bytes (no IEND)";
+    const std::uint32_t length = be32(at);
+    const std::string type = file.substr(at + 4, 4);
+    if (at + 12 + std::size_t{length} > file.size()) {
+      return "truncated inside the " + type + " chunk at byte " + std::to_string(at);
+    }
+    const std::uint32_t stored = be32(at + 8 + length);
+    if ((crc32(bytes + at + 4, 4 + std::size_t{length}) ^ 0xFFFFFFFFu) != stored) {
+      return "CRC mismatch in the " + type + " chunk at byte " + std::to_string(at);
+    }
+    if (!sawHeader && type != "IHDR") return "first chunk is " + type + ", not IHDR";
+    sawHeader = true;
+    if (type == "IHDR" && length >= 8 && (be32(at + 8) == 0 || be32(at + 12) == 0)) {
+      return "zero width or height in IHDR (empty image)";
+    }
+    if (type == "IDAT") sawData = true;
+    if (type == "IEND") return sawData ? "" : "no IDAT chunk (no pixel data)";
+    at += 12 + std::size_t{length};
+  }
+}
+
+}  // namespace
+
+Image readImage(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw ImageError(path, "no such file");
+  if (!std::filesystem::is_regular_file(path, ec)) throw ImageError(path, "not a regular file");
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) throw ImageError(path, "cannot open the file for reading");
+  }
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (ec) throw ImageError(path, "cannot get the file size: " + ec.message());
+  if (bytes == 0) throw ImageError(path, "empty file (0 bytes), no image in it");
+
+  const std::string contents = fileContents(path);
+  vtkSmartPointer<vtkImageReader2> reader;
+  if (contents.compare(0, kPngSignature.size(), kPngSignature) == 0) {
+    // VTK 9.1's PNG reader crashes on a truncated file (libpng longjmps into nothing), so the
+    // chunk structure is checked here first.
+    if (const std::string why = pngStructureProblem(contents); !why.empty()) {
+      throw ImageError(path, "damaged PNG: " + why);
+    }
+    reader = vtkSmartPointer<vtkPNGReader>::New();
+  } else if (contents.size() >= 3 && static_cast<unsigned char>(contents[0]) == 0xFF &&
+             static_cast<unsigned char>(contents[1]) == 0xD8 &&
+             static_cast<unsigned char>(contents[2]) == 0xFF) {
+    reader = vtkSmartPointer<vtkJPEGReader>::New();
+  } else {
+    throw ImageError(path, "not an image: neither PNG nor JPEG (" + std::to_string(bytes) +
+                               " bytes, no PNG or JPEG signature at the start)");
+  }
+  vtkNew<MessageCollector> messages;
+  reader->AddObserver(vtkCommand::ErrorEvent, messages);
+  reader->AddObserver(vtkCommand::WarningEvent, messages);
+  // The pipeline also reports a failed read ("returned failure for request"); keep it quiet.
+  vtkNew<MessageCollector> pipelineMessages;
+  reader->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, pipelineMessages);
+  reader->SetFileName(path.string().c_str());
+  reader->Update();
+  if (!messages->errors.empty() || reader->GetErrorCode() != vtkErrorCode::NoError) {
+    std::string why = joined(messages->errors);
+    if (why.empty()) why = "VTK error code " + std::to_string(reader->GetErrorCode());
+    throw ImageError(path, std::string("damaged or unreadable ") +
+                               reader->GetDescriptiveName() + ": " + why);
+  }
+  // libjpeg reports a truncated file as a warning and fills the rest with gray: refuse it.
+  if (!messages->warnings.empty()) {
+    throw ImageError(path, std::string("damaged ") + reader->GetDescriptiveName() + ": " +
+                               joined(messages->warnings));
+  }
+
+  vtkImageData* data = reader->GetOutput();
+  int dims[3] = {0, 0, 0};
+  data->GetDimensions(dims);
+  vtkDataArray* scalars = data->GetPointData() ? data->GetPointData()->GetScalars() : nullptr;
+  if (dims[0] <= 0 || dims[1] <= 0 || !scalars || scalars->GetNumberOfTuples() == 0) {
+    throw ImageError(path, "the file holds no pixels (empty image)");
+  }
+  if (dims[2] != 1) {
+    throw ImageError(path, "a 3D image of " + std::to_string(dims[2]) +
+                               " slices, expected a single 2D image");
+  }
+  const int channels = scalars->GetNumberOfComponents();
+  if (channels < 1 || channels > 4) {
+    throw ImageError(path, std::to_string(channels) + " channels per pixel, expected 1-4");
+  }
+  const int type = scalars->GetDataType();
+  if (type != VTK_UNSIGNED_CHAR && type != VTK_UNSIGNED_SHORT) {
+    throw ImageError(path, std::string("sample type ") + scalars->GetDataTypeAsString() +
+                               ", expected 8- or 16-bit unsigned");
+  }
+
+  Image image(dims[0], dims[1], channels);
+  const std::size_t rowValues = static_cast<std::size_t>(dims[0]) * channels;
+  for (int yVtk = 0; yVtk < dims[1]; ++yVtk) {
+    // VTK's row 0 is the bottom of the picture; ours is the top.
+    std::uint8_t* dst = image.at(0, dims[1] - 1 - yVtk);
+    const std::size_t first = static_cast<std::size_t>(yVtk) * rowValues;
+    if (type == VTK_UNSIGNED_CHAR) {
+      const auto* src = static_cast<const std::uint8_t*>(scalars->GetVoidPointer(0)) + first;
+      std::memcpy(dst, src, rowValues);
+    } else {
+      const auto* src = static_cast<const std::uint16_t*>(scalars->GetVoidPointer(0)) + first;
+      for (std::size_t i = 0; i < rowValues; ++i) {
+        dst[i] = static_cast<std::uint8_t>((static_cast<unsigned>(src[i]) * 255u + 32767u) /
+                                           65535u);
+      }
+    }
+  }
+  return image;
+}
+
+void writePng(const Image& image, const std::filesystem::path& path) {
+  if (image.channels < 1 || image.channels > 4) {
+    throw ImageError(path, "cannot write " + std::to_string(image.channels) +
+                               " channels per pixel, expected 1-4");
+  }
+  if (image.width <= 0 || image.height <= 0) {
+    throw ImageError(path, "cannot write an empty image (" + std::to_string(image.width) + "x" +
+                               std::to_string(image.height) + ")");
+  }
+  const std::size_t expected = static_cast<std::size_t>(image.width) *
+                               static_cast<std::size_t>(image.height) *
+                               static_cast<std::size_t>(image.channels);
+  if (image.pixels.size() != expected) {
+    throw ImageError(path, "pixel buffer holds " + std::to_string(image.pixels.size()) +
+                               " bytes, expected width*height*channels = " +
+                               std::to_string(expected));
+  }
+
+  vtkNew<vtkImageData> data;
+  data->SetDimensions(image.width, image.height, 1);
+  data->AllocateScalars(VTK_UNSIGNED_CHAR, image.channels);
+  auto* dst = static_cast<std::uint8_t*>(data->GetScalarPointer());
+  const std::size_t rowBytes = static_cast<std::size_t>(image.width) * image.channels;
+  for (int y = 0; y < image.height; ++y) {
+    std::memcpy(dst + static_cast<std::size_t>(image.height - 1 - y) * rowBytes, image.at(0, y),
+                rowBytes);
+  }
+
+  std::filesystem::path tmp = path;
+  tmp += ".tmp";
+  vtkNew<MessageCollector> messages;
+  vtkNew<vtkPNGWriter> writer;
+  writer->AddObserver(vtkCommand::ErrorEvent, messages);
+  writer->SetInputData(data);
+  writer->SetFileName(tmp.string().c_str());
+  writer->Write();
+  std::error_code ec;
+  if (!messages->errors.empty() || writer->GetErrorCode() != vtkErrorCode::NoError) {
+    std::filesystem::remove(tmp, ec);
+    std::string why = joined(messages->errors);
+    if (why.empty()) why = "VTK error code " + std::to_string(writer->GetErrorCode());
+    throw ImageError(path, "cannot write PNG: " + why);
+  }
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw ImageError(path, "cannot rename '" + tmp.string() + "' into place: " + ec.message());
+  }
+}
+
+}  // namespace drumseg::render

@@ -1,0 +1,57 @@
+// 8-bit raster images and their files: PNG and JPEG in (through VTK's readers, no GL context
+// needed), PNG out. Row 0 is the TOP row, as in the file; VTK's bottom-up order stays inside
+// image_io.cpp.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace drumseg::render {
+
+// Interleaved 8-bit pixels, row-major, top row first: the value of channel c at column x, row y
+// is pixels[(y * width + x) * channels + c]. channels is 1 (gray), 2 (gray + alpha), 3 (RGB) or
+// 4 (RGBA).
+struct Image {
+  int width = 0;
+  int height = 0;
+  int channels = 0;
+  std::vector<std::uint8_t> pixels;
+
+  Image() = default;
+  // A width x height image of `channels` channels, every byte set to `fill`.
+  Image(int width, int height, int channels, std::uint8_t fill = 0);
+
+  bool empty() const { return width <= 0 || height <= 0 || pixels.empty(); }
+  std::size_t index(int x, int y) const {
+    return (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+            static_cast<std::size_t>(x)) * static_cast<std::size_t>(channels);
+  }
+  std::uint8_t* at(int x, int y) { return pixels.data() + index(x, y); }
+  const std::uint8_t* at(int x, int y) const { return pixels.data() + index(x, y); }
+};
+
+// A file that cannot be read or written as an image. what() names the path and the reason.
+class ImageError : public std::runtime_error {
+ public:
+  ImageError(const std::filesystem::path& path, const std::string& reason)
+      : std::runtime_error("image '" + path.string() + "': " + reason), path_(path) {}
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// Reads a PNG or JPEG (the format from the file's contents, not its name). 16-bit PNG samples are
+// scaled to 8 bits; the file's channel count is kept (1-4). Throws ImageError when the file is
+// missing or unreadable, is not a PNG/JPEG, is damaged, or has no pixels.
+Image readImage(const std::filesystem::path& path);
+
+// Writes a PNG atomically: to "<path>.tmp" first, then renamed over `path`, so a reader never
+// sees a half-written file. Throws ImageError for an empty or inconsistent image (pixels.size()
+// != width * height * channels, channels outside 1-4) or a failed write.
+void writePng(const Image& image, const std::filesystem::path& path);
+
+}  // namespace drumseg::render
