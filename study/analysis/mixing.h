@@ -34,6 +34,7 @@
 
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -62,5 +63,36 @@ struct MixingResult {
 MixingResult mixingIndex(std::span<const Eigen::Vector2d> xy, std::span<const double> diameter_m,
                          std::span<const std::uint8_t> isSmall, double drumRadius_m,
                          double dSmallRef_m, const MixingGrid& grid);
+
+// The layer a camera sees through the front faceplate (z = +L/2): particles touching it,
+//   z + d/2 >= L/2 - tolerance_m.
+// The tolerance absorbs the contact overlap and float32 storage; it is recorded with results.
+struct SurfaceLayerRule {
+  double tolerance_m = 1e-4;  // >= 0
+};
+
+// 1 for each particle in the front layer (see SurfaceLayerRule), else 0. position_m: 3D
+// centres (z along the drum axis). Throws std::invalid_argument for mismatched sizes, a
+// non-positive drumLength_m or a negative tolerance.
+std::vector<std::uint8_t> frontLayerMask(std::span<const Eigen::Vector3d> position_m,
+                                         std::span<const double> diameter_m,
+                                         double drumLength_m, const SurfaceLayerRule& rule);
+
+// The mixing index of the bulk (all particles) and of the front layer of one frame, on the same
+// grid. The front layer uses the same minOccupancy, in equivalent small particles.
+struct LayerMixing {
+  MixingResult bulk;
+  MixingResult surface;
+  int surfaceParticles = 0;  // particles in the front layer
+};
+LayerMixing bulkAndSurfaceMixing(std::span<const Eigen::Vector3d> position_m,
+                                 std::span<const double> diameter_m,
+                                 std::span<const std::uint8_t> isSmall, double drumRadius_m,
+                                 double drumLength_m, double dSmallRef_m, const MixingGrid& grid,
+                                 const SurfaceLayerRule& rule);
+
+// Mean diameter of the particles with isSmall == 1: the natural dSmallRef_m (the paper's
+// "equivalent particles are based on small particles"). Throws if there is no small particle.
+double meanSmallDiameter(std::span<const double> diameter_m, std::span<const std::uint8_t> isSmall);
 
 }  // namespace drumseg::analysis
