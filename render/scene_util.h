@@ -1,0 +1,50 @@
+// Internal helpers shared by the figure kinds of render/: text, drum rim, rotation arrow,
+// orthographic camera. Not part of the public API (study/ should not need it).
+#pragma once
+
+#include <string>
+
+#include <vtkSmartPointer.h>
+
+#include "render/colour.h"
+
+class vtkRenderer;
+class vtkTextActor;
+
+namespace drumseg::render::detail {
+
+inline void toUnit(const Rgb& c, double out[3]) {
+  out[0] = c.r / 255.0;
+  out[1] = c.g / 255.0;
+  out[2] = c.b / 255.0;
+}
+
+enum class HAlign { Left, Centre, Right };
+enum class VAlign { Bottom, Middle, Top };
+
+// A 2D text label at (x, y) in the renderer's normalised viewport coordinates [0, 1].
+// size_px is the font height in pixels (VTK's points at 72 dpi).
+vtkSmartPointer<vtkTextActor> addText(vtkRenderer* renderer, const std::string& text, double x,
+                                      double y, int size_px, const Rgb& colour,
+                                      HAlign h = HAlign::Centre, VAlign v = VAlign::Middle,
+                                      bool bold = false, double orientation_deg = 0.0);
+
+// The drum wall seen from the front: an annulus from drumRadius_m outwards, width_m wide, at
+// depth z_m (in front of everything else so beads touching the wall do not hide it).
+void addDrumRim(vtkRenderer* renderer, double drumRadius_m, double width_m, double z_m,
+                const Rgb& colour);
+
+// A filled disc of radius drumRadius_m at depth z_m (the drum interior, behind the beads).
+void addDrumDisc(vtkRenderer* renderer, double drumRadius_m, double z_m, const Rgb& colour);
+
+// A curved arrow outside the rim, upper right, showing the sense of rotation (the drum turns
+// counter-clockwise about +z seen from the front for counterClockwise = true).
+void addRotationArrow(vtkRenderer* renderer, double drumRadius_m, double z_m, bool counterClockwise,
+                      const Rgb& colour);
+
+// Orthographic camera looking along -z at (centreX_m, centreY_m) with the given half-height of
+// the view (world units). The view's half-width follows from the viewport's aspect ratio.
+void setFrontCamera(vtkRenderer* renderer, double centreX_m, double centreY_m,
+                    double halfHeight_m);
+
+}  // namespace drumseg::render::detail
