@@ -1,0 +1,154 @@
+#include "render/chart.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+
+#include "tests/render/pixels.h"
+
+namespace drumseg::render {
+namespace {
+
+class ChartTest : public ::testing::Test {
+ protected:
+  void SetUp() override { unsetenv("DISPLAY"); }
+};
+
+bool isRed(const std::uint8_t* p) { return p[0] > 150 && p[1] < 90 && p[2] < 90; }
+bool isBlue(const std::uint8_t* p) { return p[2] > 150 && p[0] < 90 && p[1] < 90; }
+
+// Mean row of the pixels matching `pred` in column x between rows top and bottom; NaN if none.
+template <class Pred>
+double meanRow(const test::Pixels& p, int x, int top, int bottom, Pred pred) {
+  double sum = 0;
+  int n = 0;
+  for (int y = top; y <= bottom; ++y)
+    if (pred(p.at(x, y))) sum += y + 0.5, ++n;
+  return n ? sum / n : std::nan("");
+}
+
+// y = x^2 on fixed axes [0, 1] x [0, 1]: in every column of the plot area the red line's mean
+// row sits where the curve maps, to within 1.5 px (the line is 2.5 px wide; where it is steep
+// its vertical extent grows but stays centred on the curve).
+TEST_F(ChartTest, LineFollowsKnownCurve) {
+  OffscreenContext ctx(64, 64);
+  ChartPanel panel;
+  panel.title = "y = x^2";
+  panel.x = {"x (m)", 0.0, 1.0};
+  panel.y = {"y (m)", 0.0, 1.0};
+  Series s{"x^2", {}, {}};
+  s.colour = Rgb{220, 0, 0};
+  for (int i = 0; i <= 400; ++i) {
+    const double x = i / 400.0;
+    s.x.push_back(x);
+    s.y.push_back(x * x);
+  }
+  panel.series = {s};
+  panel.legend = false;
+  const auto path = test::outDir() / "chart_parabola.png";
+  const PlotArea a = writeChart(ctx, panel, 900, 600, path);
+  const test::Pixels p = test::load(path);
+  ASSERT_EQ(p.width, 900);
+  EXPECT_DOUBLE_EQ(a.xMin, 0.0);
+  EXPECT_DOUBLE_EQ(a.xMax, 1.0);
+  ASSERT_GT(a.right_px - a.left_px, 500.0);
+  ASSERT_GT(a.bottom_px - a.top_px, 300.0);
+  int checked = 0;
+  double worst = 0;
+  for (int col = static_cast<int>(a.left_px + 5); col < a.right_px - 5; ++col) {
+    const double x = (col + 0.5 - a.left_px) / (a.right_px - a.left_px);
+    const double expectedRow = a.bottom_px - x * x * (a.bottom_px - a.top_px);
+    if (x > 0.8) continue;  // steep end: the line is nearly vertical, rows are not a function
+    const double row = meanRow(p, col, static_cast<int>(a.top_px) - 3,
+                               static_cast<int>(a.bottom_px) + 3, isRed);
+    ASSERT_FALSE(std::isnan(row)) << "no line pixel in column " << col;
+    worst = std::max(worst, std::abs(row - expectedRow));
+    ++checked;
+  }
+  EXPECT_GT(checked, 300);
+  EXPECT_LT(worst, 1.5);
+}
+
+// Dashed vs solid: along two horizontal lines, the solid one covers every column, the dashed
+// one leaves gaps (VTK's dash pattern is about half on, half off).
+TEST_F(ChartTest, DashedSeriesHasGapsSolidHasNone) {
+  OffscreenContext ctx(64, 64);
+  ChartPanel panel;
+  panel.x = {"revolutions (-)", 0.0, 10.0};
+  panel.y = {"M (-)", 0.0, 1.0};
+  Series solid{"bulk", {0.0, 10.0}, {0.3, 0.3}};
+  solid.colour = Rgb{220, 0, 0};
+  Series dashed{"surface", {0.0, 10.0}, {0.7, 0.7}};
+  dashed.colour = Rgb{0, 0, 220};
+  dashed.dashed = true;
+  panel.series = {solid, dashed};
+  panel.legend = false;
+  const auto path = test::outDir() / "chart_dashed.png";
+  const PlotArea a = writeChart(ctx, panel, 800, 500, path);
+  const test::Pixels p = test::load(path);
+  int cols = 0, redCols = 0, blueCols = 0;
+  for (int col = static_cast<int>(a.left_px + 5); col < a.right_px - 5; ++col) {
+    ++cols;
+    const int top = static_cast<int>(a.top_px), bottom = static_cast<int>(a.bottom_px);
+    redCols += !std::isnan(meanRow(p, col, top, bottom, isRed));
+    blueCols += !std::isnan(meanRow(p, col, top, bottom, isBlue));
+  }
+  EXPECT_EQ(redCols, cols);
+  EXPECT_GT(blueCols, 0.25 * cols);
+  EXPECT_LT(blueCols, 0.85 * cols);
+  // And the lines sit at their values.
+  const int mid = static_cast<int>(0.5 * (a.left_px + a.right_px));
+  EXPECT_NEAR(meanRow(p, mid, 0, p.height - 1, isRed), a.bottom_px - 0.3 * (a.bottom_px - a.top_px),
+              1.5);
+}
+
+// A grid of panels: each panel's plot area lies in its own cell, axes as requested.
+TEST_F(ChartTest, GridPlacesPanelsInCells) {
+  OffscreenContext ctx(64, 64);
+  std::vector<ChartPanel> panels(3);
+  for (int k = 0; k < 3; ++k) {
+    panels[k].title = std::to_string(k);
+    panels[k].x = {"t (s)", 0.0, 1.0 + k};
+    panels[k].y = {"v (m/s)"};
+    panels[k].series = {Series{"v", {0.0, 1.0}, {0.0, 1.0 + k}}};
+  }
+  ChartLayout layout;
+  layout.columns = 2;
+  layout.panelWidth_px = 500;
+  layout.panelHeight_px = 400;
+  layout.title = "grid";
+  const auto areas =
+      writeChartGrid(ctx, panels, layout, test::outDir() / "chart_grid.png");
+  ASSERT_EQ(areas.size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    const double x0 = (k % 2) * 500.0, y0 = layout.titleBand_px + (k / 2) * 400.0;
+    EXPECT_GE(areas[k].left_px, x0);
+    EXPECT_LE(areas[k].right_px, x0 + 500.0);
+    EXPECT_GE(areas[k].top_px, y0);
+    EXPECT_LE(areas[k].bottom_px, y0 + 400.0);
+    EXPECT_DOUBLE_EQ(areas[k].xMax, 1.0 + k);
+    // Automatic y: data from 0 start at 0 and get 5% headroom.
+    EXPECT_DOUBLE_EQ(areas[k].yMin, 0.0);
+    EXPECT_NEAR(areas[k].yMax, 1.05 * (1.0 + k), 1e-12);
+  }
+}
+
+TEST_F(ChartTest, RejectsBadInput) {
+  OffscreenContext ctx(64, 64);
+  ChartPanel panel;
+  panel.series = {Series{"a", {0.0, 1.0}, {1.0}}};
+  EXPECT_THROW(writeChart(ctx, panel, 300, 200, test::outDir() / "bad.png"),
+               std::invalid_argument);
+  panel.series = {Series{"a", {0.0, 1.0}, {1.0, 2.0}}};
+  panel.x = {"x", 1.0, 1.0};
+  EXPECT_THROW(writeChart(ctx, panel, 300, 200, test::outDir() / "bad.png"),
+               std::invalid_argument);
+  panel.x = {"x"};
+  panel.series = {Series{"nan", {std::nan("")}, {1.0}}};
+  EXPECT_THROW(writeChart(ctx, panel, 300, 200, test::outDir() / "bad.png"),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace drumseg::render
