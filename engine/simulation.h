@@ -47,6 +47,10 @@ struct CollisionPeriods {
   double smallest_s() const;
 };
 
+// The periods for `params` (lightest bead of each species, the shortest): the same numbers
+// Simulation::collisionPeriods() gives, without building a Simulation.
+CollisionPeriods collisionPeriodsOf(const SimParams& params);
+
 struct FillReport {
   int nBig = 0, nSmall = 0;
   double fillFraction = 0;      // achieved: area under the levelled surface / drum cross-section
@@ -91,6 +95,11 @@ class Simulation {
   // the same params gives bitwise the same continuation (same thread count).
   std::vector<std::uint8_t> checkpoint() const;
   void restore(const std::vector<std::uint8_t>& bytes);
+
+  // Bytes held by the engine's arrays (capacities), for the memory report.
+  std::size_t memoryBytes() const;
+  // OpenMP threads the step loop uses (params().integration.threads resolved).
+  int threads() const;
 
  private:
   struct Impl;

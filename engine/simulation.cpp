@@ -1,0 +1,1007 @@
+// The DEM engine: spheres in a rotating drum, linear spring-dashpot contacts (paper eqs. 1-7).
+//
+// Data model. Particles live in structure-of-arrays in an internal order that is re-sorted by
+// cell (x slab outermost) at every neighbour rebuild; idOf_/indexOf_ map internal index <-> id.
+// The neighbour list is a flat half list (CSR: offset per particle, neighbour indices), every
+// pair once with j > i, within r_i + r_j + skin; tangential springs live beside it and are
+// carried across rebuilds by (lower id, higher id). Wall springs are per particle (cylinder,
+// back, front), 3 doubles each, and travel with the particle.
+//
+// Order of one step (velocity Verlet, kick-drift-kick, translation and rotation):
+//   v += F/m dt/2, w += T/I dt/2; x += v dt; drum angle += Omega dt;
+//   rebuild if any particle moved more than skin/2 since the last build;
+//   F = m g + walls + pairs (history updated with the half-step velocities, as LAMMPS does);
+//   v += F/m dt/2, w += T/I dt/2; health check.
+//
+// Threads without write conflicts: the half list only reaches from a cell's x slab into the
+// same or the next slab, so the pair loop runs over slabs in two colours (even slabs write
+// slabs s and s+1, then odd slabs): no two slabs of a colour touch the same particle, and every
+// particle's force is summed in an order fixed by the slab structure alone. The result is
+// bitwise the same for any thread count.
+#include <omp.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include "engine/contact_law.h"
+#include "engine/simulation.h"
+#include "engine/simulation_access.h"
+
+namespace drumseg {
+namespace {
+
+constexpr int kWalls = 3;  // cylinder, back (z = -L/2), front (z = +L/2)
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+// Worst problem found in a step: the kind with the highest rank, then the lowest id.
+struct HealthFlag {
+  int rank = 0;  // 0 ok, 1 overlap, 2 escaped, 3 non-finite
+  std::int64_t id = std::numeric_limits<std::int64_t>::max();
+  std::int64_t otherId = -1;  // particle id, or -1-wall for a wall
+  double value = 0, limit = 0;
+};
+
+}  // namespace
+
+struct Simulation::Impl {
+  SimParams params;
+  int threads = 1;
+
+  // Derived constants.
+  double gravity[3] = {0, 0, 0};
+  double omegaDrum_radps = 0;
+  double zeta = 0;             // damping ratio from the restitution (Table 1)
+  double etaNCoef = 0;         // fixed stiffness: eta_n = etaNCoef sqrt(m)
+  double etaTCoef = 0;         // fixed stiffness: eta_t = etaTCoef sqrt(m)
+  double knPerMass = 0;        // collision-time mode: kn = knPerMass m
+  double etaNPerMass = 0;      // collision-time mode: eta_n = etaNPerMass m
+  double etaTPerMass = 0;      // collision-time mode: eta_t = etaTPerMass m
+  bool perPairStiffness = false;
+
+  // Particles, internal order.
+  std::vector<double> pr;      // x, y, z, radius (4 per particle)
+  std::vector<double> vel;     // 3 per particle
+  std::vector<double> omg;     // 3 per particle
+  std::vector<double> frc;     // 3 per particle, last force incl. gravity
+  std::vector<double> trq;     // 3 per particle
+  std::vector<double> mass, invMass, invInertia;
+  std::vector<Species> species;
+  std::vector<std::int32_t> idOf;     // internal index -> id
+  std::vector<std::int32_t> indexOf;  // id -> internal index
+  std::vector<double> x0;             // positions at the last rebuild (3 per particle)
+  std::vector<double> wallXi;         // 3 walls x 3 doubles per particle
+
+  // Neighbour list (valid while listValid).
+  std::vector<std::int32_t> nbrOffset;  // n + 1
+  std::vector<std::int32_t> nbr;
+  std::vector<double> hist;             // 3 per entry: spring of i relative to j
+  std::vector<std::int32_t> slabBegin;  // particle index range of each x slab
+  bool listValid = false;
+  bool forcesValid = false;
+  bool historyMapPending = false;  // histMap* hold the springs of a list dropped by addParticle
+  std::int64_t rebuilds = 0;
+
+  // Scratch reused across rebuilds (no allocation in the steady state).
+  std::vector<std::int32_t> cellOf, cellStart, perm, histMapOffset, histMapPartner;
+  std::vector<double> histMapXi, scratchD;
+  std::vector<std::int32_t> scratchI;
+  std::vector<std::vector<std::int32_t>> slabNbr, slabCount;
+  std::vector<std::vector<double>> slabHist;
+  int gridNx = 1, gridNy = 1, gridNz = 1;
+  double cellX = 1, cellY = 1, cellZ = 1;
+
+  // Wall force record (tests).
+  bool recordWall = false;
+  std::vector<double> wallRecord;  // 3 walls x (normal, tangential, overlap) per particle
+
+  std::int64_t stepCount = 0;
+  double time_s = 0;
+  double angle_rad = 0;
+
+  HealthFlag flag;
+
+  explicit Impl(const SimParams& p) : params(p) {
+    params.validate();
+    threads = p.integration.threads > 0 ? p.integration.threads : omp_get_max_threads();
+    gravity[1] = -p.integration.gravity_mps2;
+    setRpm(p.drum.rpm);
+    const double e = p.material.restitution;
+    zeta = contact::dampingRatio(e);
+    perPairStiffness = p.contact.collisionTime_s > 0.0;
+    etaNCoef = 2.0 * zeta * std::sqrt(p.contact.kn_Npm);
+    etaTCoef = 2.0 * zeta * std::sqrt(p.contact.kt_Npm * 2.0 / 7.0);
+    if (perPairStiffness) {
+      knPerMass = contact::stiffnessForPeriod(1.0, p.contact.collisionTime_s, e);
+      etaNPerMass = 2.0 * zeta * std::sqrt(knPerMass);
+      etaTPerMass = 2.0 * zeta * std::sqrt(p.contact.ktOverKn * knPerMass * 2.0 / 7.0);
+    }
+  }
+
+  void setRpm(double rpm) {
+    if (!(rpm >= 0.0) || !std::isfinite(rpm))
+      throw ParameterError("drum.rpm", "value " + fmt(rpm) + " is outside the allowed range [0, inf)");
+    params.drum.rpm = rpm;
+    omegaDrum_radps = rpm * 2.0 * std::numbers::pi / 60.0;
+  }
+
+  std::size_t n() const { return mass.size(); }
+
+  void record(int rank, std::int64_t id, std::int64_t other, double value, double limit) {
+#pragma omp critical(drumseg_health)
+    {
+      if (rank > flag.rank || (rank == flag.rank && id < flag.id)) {
+        flag = HealthFlag{rank, id, other, value, limit};
+      }
+    }
+  }
+
+  // ---------------------------------------------------------------- neighbour list
+
+  // Old springs, keyed by the lower id, from the lower id's point of view.
+  void saveHistoryById() {
+    const std::size_t np = n();
+    if (!listValid) {
+      // Particles were added since the map was saved: they have no springs yet.
+      if (historyMapPending) histMapOffset.resize(np + 1, histMapOffset.empty() ? 0 : histMapOffset.back());
+      else histMapOffset.assign(np + 1, 0);
+      return;
+    }
+    histMapOffset.assign(np + 1, 0);
+    for (std::size_t i = 0; i < np; ++i) {
+      for (std::int32_t k = nbrOffset[i]; k < nbrOffset[i + 1]; ++k) {
+        const double* h = &hist[3 * k];
+        if (h[0] == 0.0 && h[1] == 0.0 && h[2] == 0.0) continue;
+        const std::int32_t lo = std::min(idOf[i], idOf[nbr[k]]);
+        ++histMapOffset[lo + 1];
+      }
+    }
+    for (std::size_t i = 0; i < np; ++i) histMapOffset[i + 1] += histMapOffset[i];
+    const std::int32_t total = histMapOffset[np];
+    histMapPartner.resize(total);
+    histMapXi.resize(3 * static_cast<std::size_t>(total));
+    scratchI.assign(histMapOffset.begin(), histMapOffset.end() - 1);
+    for (std::size_t i = 0; i < np; ++i) {
+      for (std::int32_t k = nbrOffset[i]; k < nbrOffset[i + 1]; ++k) {
+        const double* h = &hist[3 * k];
+        if (h[0] == 0.0 && h[1] == 0.0 && h[2] == 0.0) continue;
+        const std::int32_t a = idOf[i], b = idOf[nbr[k]];
+        const std::int32_t lo = std::min(a, b);
+        const double sign = a == lo ? 1.0 : -1.0;
+        const std::int32_t slot = scratchI[lo]++;
+        histMapPartner[slot] = std::max(a, b);
+        for (int d = 0; d < 3; ++d) histMapXi[3 * slot + d] = sign * h[d];
+      }
+    }
+  }
+
+  template <typename T>
+  void permute(std::vector<T>& a, int stride, std::vector<T>& tmp) {
+    const std::size_t np = n();
+    tmp.resize(a.size());
+    for (std::size_t i = 0; i < np; ++i)
+      for (int d = 0; d < stride; ++d) tmp[stride * i + d] = a[stride * perm[i] + d];
+    a.swap(tmp);
+  }
+
+  void rebuild() {
+    const std::size_t np = n();
+    saveHistoryById();
+    ++rebuilds;
+
+    // Grid over the drum's bounding box, cells at least one cutoff wide.
+    double rMax = 0;
+    for (std::size_t i = 0; i < np; ++i) rMax = std::max(rMax, pr[4 * i + 3]);
+    const double cutoff = 2.0 * rMax + params.integration.skin_m;
+    const double R = params.drum.radius_m, L = params.drum.length_m;
+    gridNx = std::max(1, static_cast<int>(2.0 * R / cutoff));
+    gridNy = gridNx;
+    gridNz = std::max(1, static_cast<int>(L / cutoff));
+    cellX = 2.0 * R / gridNx;
+    cellY = 2.0 * R / gridNy;
+    cellZ = L / gridNz;
+    const int nCells = gridNx * gridNy * gridNz;
+
+    // Stable counting sort by cell: spatial order for locality, and slabs for the colouring.
+    cellOf.resize(np);
+    cellStart.assign(nCells + 1, 0);
+    for (std::size_t i = 0; i < np; ++i) {
+      const int ix = std::clamp(static_cast<int>((pr[4 * i] + R) / cellX), 0, gridNx - 1);
+      const int iy = std::clamp(static_cast<int>((pr[4 * i + 1] + R) / cellY), 0, gridNy - 1);
+      const int iz = std::clamp(static_cast<int>((pr[4 * i + 2] + 0.5 * L) / cellZ), 0, gridNz - 1);
+      cellOf[i] = (ix * gridNy + iy) * gridNz + iz;
+      ++cellStart[cellOf[i] + 1];
+    }
+    for (int c = 0; c < nCells; ++c) cellStart[c + 1] += cellStart[c];
+    perm.resize(np);
+    scratchI.assign(cellStart.begin(), cellStart.end() - 1);
+    for (std::size_t i = 0; i < np; ++i) perm[scratchI[cellOf[i]]++] = static_cast<std::int32_t>(i);
+
+    permute(pr, 4, scratchD);
+    permute(vel, 3, scratchD);
+    permute(omg, 3, scratchD);
+    permute(frc, 3, scratchD);
+    permute(trq, 3, scratchD);
+    permute(mass, 1, scratchD);
+    permute(invMass, 1, scratchD);
+    permute(invInertia, 1, scratchD);
+    permute(wallXi, 3 * kWalls, scratchD);
+    if (recordWall) permute(wallRecord, 3 * kWalls, scratchD);
+    {
+      std::vector<Species> t(np);
+      for (std::size_t i = 0; i < np; ++i) t[i] = species[perm[i]];
+      species.swap(t);
+    }
+    permute(idOf, 1, scratchI);
+    for (std::size_t i = 0; i < np; ++i) indexOf[idOf[i]] = static_cast<std::int32_t>(i);
+    x0.resize(3 * np);
+    for (std::size_t i = 0; i < np; ++i)
+      for (int d = 0; d < 3; ++d) x0[3 * i + d] = pr[4 * i + d];
+
+    // Half list per x slab, in parallel; springs found again by id pair.
+    const int slabCells = gridNy * gridNz;
+    slabBegin.resize(gridNx + 1);
+    for (int s = 0; s <= gridNx; ++s) slabBegin[s] = cellStart[s * slabCells];
+    slabNbr.resize(gridNx);
+    slabCount.resize(gridNx);
+    slabHist.resize(gridNx);
+    const double skin = params.integration.skin_m;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (int s = 0; s < gridNx; ++s) buildSlab(s, skin);
+
+    nbrOffset.resize(np + 1);
+    nbrOffset[0] = 0;
+    std::size_t total = 0;
+    for (int s = 0; s < gridNx; ++s) {
+      for (std::size_t q = 0; q < slabCount[s].size(); ++q) {
+        total += slabCount[s][q];
+        nbrOffset[slabBegin[s] + q + 1] = static_cast<std::int32_t>(total);
+      }
+    }
+    if (total > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+      throw std::runtime_error("neighbour list exceeds 2^31 entries");
+    nbr.resize(total);
+    hist.resize(3 * total);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (int s = 0; s < gridNx; ++s) {
+      const std::size_t at = nbrOffset[slabBegin[s]];
+      std::copy(slabNbr[s].begin(), slabNbr[s].end(), nbr.begin() + at);
+      std::copy(slabHist[s].begin(), slabHist[s].end(), hist.begin() + 3 * at);
+    }
+    listValid = true;
+    historyMapPending = false;
+  }
+
+  void buildSlab(int s, double skin) {
+    auto& out = slabNbr[s];
+    auto& cnt = slabCount[s];
+    auto& hs = slabHist[s];
+    out.clear();
+    hs.clear();
+    cnt.assign(slabBegin[s + 1] - slabBegin[s], 0);
+    for (int iy = 0; iy < gridNy; ++iy) {
+      for (int iz = 0; iz < gridNz; ++iz) {
+        const int c = (s * gridNy + iy) * gridNz + iz;
+        for (std::int32_t i = cellStart[c]; i < cellStart[c + 1]; ++i) {
+          const std::size_t before = out.size();
+          const double xi = pr[4 * i], yi = pr[4 * i + 1], zi = pr[4 * i + 2], ri = pr[4 * i + 3];
+          auto scan = [&](std::int32_t jBegin, std::int32_t jEnd) {
+            for (std::int32_t j = jBegin; j < jEnd; ++j) {
+              const double dx = xi - pr[4 * j], dy = yi - pr[4 * j + 1], dz = zi - pr[4 * j + 2];
+              const double rc = ri + pr[4 * j + 3] + skin;
+              if (dx * dx + dy * dy + dz * dz < rc * rc) out.push_back(j);
+            }
+          };
+          scan(i + 1, cellStart[c + 1]);
+          // The 13 forward cells: (dx, dy, dz) with a positive linear offset.
+          for (int dxs = 0; dxs <= 1; ++dxs) {
+            const int jx = s + dxs;
+            if (jx >= gridNx) continue;
+            for (int dys = (dxs ? -1 : 0); dys <= 1; ++dys) {
+              const int jy = iy + dys;
+              if (jy < 0 || jy >= gridNy) continue;
+              for (int dzs = (dxs || dys ? -1 : 1); dzs <= 1; ++dzs) {
+                const int jz = iz + dzs;
+                if (jz < 0 || jz >= gridNz) continue;
+                const int cj = (jx * gridNy + jy) * gridNz + jz;
+                scan(cellStart[cj], cellStart[cj + 1]);
+              }
+            }
+          }
+          cnt[i - slabBegin[s]] = static_cast<std::int32_t>(out.size() - before);
+          for (std::size_t q = before; q < out.size(); ++q) {
+            const std::int32_t a = idOf[i], b = idOf[out[q]];
+            const std::int32_t lo = std::min(a, b), hi = std::max(a, b);
+            double h[3] = {0, 0, 0};
+            for (std::int32_t m = histMapOffset[lo]; m < histMapOffset[lo + 1]; ++m) {
+              if (histMapPartner[m] == hi) {
+                const double sign = a == lo ? 1.0 : -1.0;
+                for (int d = 0; d < 3; ++d) h[d] = sign * histMapXi[3 * m + d];
+                break;
+              }
+            }
+            hs.insert(hs.end(), h, h + 3);
+          }
+        }
+      }
+    }
+  }
+
+  // ---------------------------------------------------------------- forces
+
+  // Gravity and the three walls for particle i; initialises frc/trq.
+  template <bool PerPair, bool Update, bool Record>
+  void wallAndBody(std::size_t i) {
+    const double R = params.drum.radius_m, halfL = 0.5 * params.drum.length_m;
+    const double dt = params.integration.dt_s;
+    const double x = pr[4 * i], y = pr[4 * i + 1], z = pr[4 * i + 2], r = pr[4 * i + 3];
+    const double m = mass[i];
+    double fx = m * gravity[0], fy = m * gravity[1], fz = m * gravity[2];
+    double tx = 0, ty = 0, tz = 0;
+    double kn, kt, etaN, etaT;
+    if constexpr (PerPair) {
+      kn = knPerMass * m;
+      kt = params.contact.ktOverKn * kn;
+      etaN = etaNPerMass * m;
+      etaT = etaTPerMass * m;
+    } else {
+      kn = params.contact.kn_Npm;
+      kt = params.contact.kt_Npm;
+      const double sm = std::sqrt(m);
+      etaN = etaNCoef * sm;
+      etaT = etaTCoef * sm;
+    }
+    const double rho2 = x * x + y * y;
+    if (rho2 > R * R || std::abs(z) > halfL) {
+      record(2, idOf[i], -1, std::sqrt(rho2), std::abs(z));
+    }
+    const double limit = params.integration.maxOverlapFraction * r;
+    for (int w = 0; w < kWalls; ++w) {
+      double delta, nx, ny, nz;
+      double mu;
+      if (w == 0) {
+        const double inner = R - r;
+        if (!(rho2 > inner * inner)) {
+          if constexpr (Update) wallXi[9 * i] = wallXi[9 * i + 1] = wallXi[9 * i + 2] = 0.0;
+          if constexpr (Record) wallRecord[9 * i] = wallRecord[9 * i + 1] = wallRecord[9 * i + 2] = 0.0;
+          continue;
+        }
+        const double rho = std::sqrt(rho2);
+        delta = r + rho - R;
+        // Normal from the wall into the particle: towards the axis.
+        nx = -x / rho;
+        ny = -y / rho;
+        nz = 0.0;
+        mu = params.material.muCylinder;
+      } else {
+        delta = w == 1 ? r - (z + halfL) : r - (halfL - z);
+        if (!(delta > 0.0)) {
+          if constexpr (Update) wallXi[9 * i + 3 * w] = wallXi[9 * i + 3 * w + 1] = wallXi[9 * i + 3 * w + 2] = 0.0;
+          if constexpr (Record) wallRecord[9 * i + 3 * w] = wallRecord[9 * i + 3 * w + 1] = wallRecord[9 * i + 3 * w + 2] = 0.0;
+          continue;
+        }
+        nx = 0.0;
+        ny = 0.0;
+        nz = w == 1 ? 1.0 : -1.0;
+        mu = params.material.muFaceplate;
+      }
+      if (delta > limit) record(1, idOf[i], -1 - w, delta / r, params.integration.maxOverlapFraction);
+      // Contact point c in the middle of the overlap; lever from the centre L = -l n.
+      const double l = r - 0.5 * delta;
+      const double cx = x - l * nx, cy = y - l * ny;
+      // The drum is one rigid body turning about +z: wall velocity at c is Omega x c.
+      const double vwx = -omegaDrum_radps * cy, vwy = omegaDrum_radps * cx;
+      const double wx = omg[3 * i], wy = omg[3 * i + 1], wz = omg[3 * i + 2];
+      // Particle surface velocity at c: v + w x (-l n).
+      const double vrx = vel[3 * i] - l * (wy * nz - wz * ny) - vwx;
+      const double vry = vel[3 * i + 1] - l * (wz * nx - wx * nz) - vwy;
+      const double vrz = vel[3 * i + 2] - l * (wx * ny - wy * nx);
+      const double vn = vrx * nx + vry * ny + vrz * nz;
+      double fn = kn * delta - etaN * vn;  // eq. 3, no attraction
+      if (fn < 0.0) fn = 0.0;
+      const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
+      double ftx, fty, ftz;
+      contact::tangentialForce<Update>(&wallXi[9 * i + 3 * w], nx, ny, nz, vtx, vty, vtz, kt, etaT,
+                                       mu * fn, dt, ftx, fty, ftz);
+      fx += fn * nx + ftx;
+      fy += fn * ny + fty;
+      fz += fn * nz + ftz;
+      // eq. 7: T = L x F_t with L = -l n.
+      tx -= l * (ny * ftz - nz * fty);
+      ty -= l * (nz * ftx - nx * ftz);
+      tz -= l * (nx * fty - ny * ftx);
+      if constexpr (Record) {
+        wallRecord[9 * i + 3 * w] = fn;
+        wallRecord[9 * i + 3 * w + 1] = std::sqrt(ftx * ftx + fty * fty + ftz * ftz);
+        wallRecord[9 * i + 3 * w + 2] = delta;
+      }
+    }
+    frc[3 * i] = fx;
+    frc[3 * i + 1] = fy;
+    frc[3 * i + 2] = fz;
+    trq[3 * i] = tx;
+    trq[3 * i + 1] = ty;
+    trq[3 * i + 2] = tz;
+  }
+
+  // Pair forces of the particles of slab s (writes slabs s and s+1).
+  template <bool PerPair, bool Update>
+  void pairSlab(int s) {
+    const double dt = params.integration.dt_s;
+    const double mu = params.material.muParticle;
+    const double overlapFraction = params.integration.maxOverlapFraction;
+    const double knFixed = params.contact.kn_Npm, ktFixed = params.contact.kt_Npm;
+    const double ktOverKn = params.contact.ktOverKn;
+    for (std::int32_t i = slabBegin[s]; i < slabBegin[s + 1]; ++i) {
+      const double xi = pr[4 * i], yi = pr[4 * i + 1], zi = pr[4 * i + 2], ri = pr[4 * i + 3];
+      const double vxi = vel[3 * i], vyi = vel[3 * i + 1], vzi = vel[3 * i + 2];
+      const double wxi = omg[3 * i], wyi = omg[3 * i + 1], wzi = omg[3 * i + 2];
+      const double mi = mass[i];
+      double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
+      for (std::int32_t k = nbrOffset[i]; k < nbrOffset[i + 1]; ++k) {
+        const std::int32_t j = nbr[k];
+        const double dx = xi - pr[4 * j], dy = yi - pr[4 * j + 1], dz = zi - pr[4 * j + 2];
+        const double rj = pr[4 * j + 3];
+        const double rsum = ri + rj;
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        double* h = &hist[3 * k];
+        if (d2 >= rsum * rsum) {
+          if constexpr (Update) h[0] = h[1] = h[2] = 0.0;
+          continue;
+        }
+        const double d = std::sqrt(d2);
+        const double invD = 1.0 / d;
+        const double nx = dx * invD, ny = dy * invD, nz = dz * invD;  // from j to i
+        const double delta = rsum - d;
+        if (delta > overlapFraction * std::min(ri, rj))
+          record(1, std::min(idOf[i], idOf[j]), std::max(idOf[i], idOf[j]),
+                 delta / std::min(ri, rj), overlapFraction);
+        // Levers to the contact point in the middle of the overlap.
+        const double li = ri - 0.5 * delta, lj = rj - 0.5 * delta;
+        const double sx = li * wxi + lj * omg[3 * j];
+        const double sy = li * wyi + lj * omg[3 * j + 1];
+        const double sz = li * wzi + lj * omg[3 * j + 2];
+        // Relative surface velocity at the contact: v_i - v_j - (li w_i + lj w_j) x n.
+        const double vrx = vxi - vel[3 * j] - (sy * nz - sz * ny);
+        const double vry = vyi - vel[3 * j + 1] - (sz * nx - sx * nz);
+        const double vrz = vzi - vel[3 * j + 2] - (sx * ny - sy * nx);
+        const double vn = vrx * nx + vry * ny + vrz * nz;
+        const double mj = mass[j];
+        const double mEff = mi * mj / (mi + mj);
+        double kn, kt, etaN, etaT;
+        if constexpr (PerPair) {
+          kn = knPerMass * mEff;
+          kt = ktOverKn * kn;
+          etaN = etaNPerMass * mEff;
+          etaT = etaTPerMass * mEff;
+        } else {
+          kn = knFixed;
+          kt = ktFixed;
+          const double sm = std::sqrt(mEff);
+          etaN = etaNCoef * sm;  // Table 1, m = mi mj / (mi + mj)
+          etaT = etaTCoef * sm;  // Table 1, m = (2/7) mi mj / (mi + mj)
+        }
+        double fn = kn * delta - etaN * vn;  // eq. 3, no attraction
+        if (fn < 0.0) fn = 0.0;
+        const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
+        double ftx, fty, ftz;
+        contact::tangentialForce<Update>(h, nx, ny, nz, vtx, vty, vtz, kt, etaT, mu * fn, dt, ftx,
+                                         fty, ftz);
+        const double fx = fn * nx + ftx, fy = fn * ny + fty, fz = fn * nz + ftz;
+        fxi += fx;
+        fyi += fy;
+        fzi += fz;
+        frc[3 * j] -= fx;
+        frc[3 * j + 1] -= fy;
+        frc[3 * j + 2] -= fz;
+        // eq. 7 for both: T_i = (-li n) x F_t, T_j = (lj n) x (-F_t).
+        const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
+        txi -= li * cx;
+        tyi -= li * cy;
+        tzi -= li * cz;
+        trq[3 * j] -= lj * cx;
+        trq[3 * j + 1] -= lj * cy;
+        trq[3 * j + 2] -= lj * cz;
+      }
+      frc[3 * i] += fxi;
+      frc[3 * i + 1] += fyi;
+      frc[3 * i + 2] += fzi;
+      trq[3 * i] += txi;
+      trq[3 * i + 1] += tyi;
+      trq[3 * i + 2] += tzi;
+    }
+  }
+
+  template <bool PerPair, bool Update, bool Record>
+  void computeForcesT() {
+    const std::int64_t np = static_cast<std::int64_t>(n());
+    if (Record) wallRecord.resize(9 * n(), 0.0);
+#pragma omp parallel num_threads(threads)
+    {
+#pragma omp for schedule(static)
+      for (std::int64_t i = 0; i < np; ++i) wallAndBody<PerPair, Update, Record>(i);
+      for (int colour = 0; colour < 2; ++colour) {
+#pragma omp for schedule(dynamic, 1)
+        for (int s = colour; s < gridNx; s += 2) pairSlab<PerPair, Update>(s);
+      }
+    }
+  }
+
+  void computeForces(bool update) {
+    if (!listValid) rebuild();
+    const bool pp = perPairStiffness;
+    if (recordWall) {
+      if (pp) update ? computeForcesT<true, true, true>() : computeForcesT<true, false, true>();
+      else update ? computeForcesT<false, true, true>() : computeForcesT<false, false, true>();
+    } else {
+      if (pp) update ? computeForcesT<true, true, false>() : computeForcesT<true, false, false>();
+      else update ? computeForcesT<false, true, false>() : computeForcesT<false, false, false>();
+    }
+    forcesValid = true;
+  }
+
+  // ---------------------------------------------------------------- integrator
+
+  void stepOnce() {
+    if (!forcesValid) computeForces(false);  // forces of the initial state, history untouched
+    const std::int64_t np = static_cast<std::int64_t>(n());
+    const double dt = params.integration.dt_s, half = 0.5 * dt;
+    double maxDisp2 = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : maxDisp2) num_threads(threads)
+    for (std::int64_t i = 0; i < np; ++i) {
+      const double a = half * invMass[i], b = half * invInertia[i];
+      double disp2 = 0.0;
+      for (int d = 0; d < 3; ++d) {
+        vel[3 * i + d] += a * frc[3 * i + d];
+        omg[3 * i + d] += b * trq[3 * i + d];
+        pr[4 * i + d] += dt * vel[3 * i + d];
+        const double u = pr[4 * i + d] - x0[3 * i + d];
+        disp2 += u * u;
+      }
+      maxDisp2 = std::max(maxDisp2, disp2);
+    }
+    ++stepCount;
+    time_s = static_cast<double>(stepCount) * dt;
+    angle_rad += omegaDrum_radps * dt;
+    const double halfSkin = 0.5 * params.integration.skin_m;
+    if (!listValid || maxDisp2 > halfSkin * halfSkin) rebuild();
+    computeForces(true);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::int64_t i = 0; i < np; ++i) {
+      const double a = half * invMass[i], b = half * invInertia[i];
+      double sum = 0.0;
+      for (int d = 0; d < 3; ++d) {
+        vel[3 * i + d] += a * frc[3 * i + d];
+        omg[3 * i + d] += b * trq[3 * i + d];
+        sum += vel[3 * i + d] + omg[3 * i + d] + pr[4 * i + d];
+      }
+      if (!std::isfinite(sum)) record(3, idOf[i], -1, sum, 0.0);
+    }
+  }
+
+  Health healthFromFlag() const {
+    Health h;
+    if (flag.rank == 0) return h;
+    h.particleId = flag.id;
+    h.step = stepCount;
+    const std::int32_t i = indexOf[flag.id];
+    std::ostringstream s;
+    s.precision(6);
+    static const char* wallName[] = {"cylinder", "back faceplate", "front faceplate"};
+    if (flag.rank == 3) {
+      h.kind = Health::Kind::NonFinite;
+      s << "particle " << flag.id << ": non-finite state at step " << stepCount << " (position "
+        << pr[4 * i] << ", " << pr[4 * i + 1] << ", " << pr[4 * i + 2] << "; velocity "
+        << vel[3 * i] << ", " << vel[3 * i + 1] << ", " << vel[3 * i + 2]
+        << "; angular velocity " << omg[3 * i] << ", " << omg[3 * i + 1] << ", " << omg[3 * i + 2]
+        << "); reduce integration.dt_s or the stiffness";
+    } else if (flag.rank == 2) {
+      h.kind = Health::Kind::Escaped;
+      s << "particle " << flag.id << " left the drum at step " << stepCount << ": centre at radius "
+        << flag.value << " m (drum radius " << params.drum.radius_m << " m), |z| = " << flag.limit
+        << " m (faceplates at " << 0.5 * params.drum.length_m << " m)";
+    } else {
+      h.kind = Health::Kind::Overlap;
+      s << "particle " << flag.id << " overlaps ";
+      if (flag.otherId >= 0) s << "particle " << flag.otherId;
+      else s << "the " << wallName[-1 - flag.otherId];
+      s << " by " << flag.value << " of the smaller radius at step " << stepCount
+        << " (limit integration.maxOverlapFraction = " << flag.limit
+        << "); reduce integration.dt_s or raise the stiffness";
+    }
+    h.message = s.str();
+    return h;
+  }
+
+  // ---------------------------------------------------------------- energies
+
+  double kinetic() const {
+    double e = 0.0;
+    for (std::size_t i = 0; i < n(); ++i) {
+      double v2 = 0, w2 = 0;
+      for (int d = 0; d < 3; ++d) {
+        v2 += vel[3 * i + d] * vel[3 * i + d];
+        w2 += omg[3 * i + d] * omg[3 * i + d];
+      }
+      e += 0.5 * mass[i] * v2 + 0.5 * w2 / invInertia[i];
+    }
+    return e;
+  }
+
+  // Gravity measured from the lowest point of the drum cavity, plus the springs' energy.
+  double potential() const {
+    const double R = params.drum.radius_m, halfL = 0.5 * params.drum.length_m;
+    const double support = std::sqrt(gravity[0] * gravity[0] + gravity[1] * gravity[1]) * R +
+                           std::abs(gravity[2]) * halfL;  // max over the cavity of g . p
+    double e = 0.0;
+    for (std::size_t i = 0; i < n(); ++i) {
+      const double gx = gravity[0] * pr[4 * i] + gravity[1] * pr[4 * i + 1] + gravity[2] * pr[4 * i + 2];
+      e += mass[i] * (support - gx);
+      const double x = pr[4 * i], y = pr[4 * i + 1], z = pr[4 * i + 2], r = pr[4 * i + 3];
+      const double rho = std::sqrt(x * x + y * y);
+      const double deltas[3] = {r + rho - R, r - (z + halfL), r - (halfL - z)};
+      for (int w = 0; w < kWalls; ++w) {
+        if (deltas[w] <= 0.0) continue;
+        double kn = params.contact.kn_Npm, kt = params.contact.kt_Npm;
+        if (perPairStiffness) {
+          kn = knPerMass * mass[i];
+          kt = params.contact.ktOverKn * kn;
+        }
+        const double* xi = &wallXi[9 * i + 3 * w];
+        e += 0.5 * kn * deltas[w] * deltas[w] + 0.5 * kt * (xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
+      }
+      if (!listValid) continue;
+      for (std::int32_t k = nbrOffset[i]; k < nbrOffset[i + 1]; ++k) {
+        const std::int32_t j = nbr[k];
+        const double dx = x - pr[4 * j], dy = y - pr[4 * j + 1], dz = z - pr[4 * j + 2];
+        const double delta = r + pr[4 * j + 3] - std::sqrt(dx * dx + dy * dy + dz * dz);
+        if (delta <= 0.0) continue;
+        double kn = params.contact.kn_Npm, kt = params.contact.kt_Npm;
+        if (perPairStiffness) {
+          kn = knPerMass * mass[i] * mass[j] / (mass[i] + mass[j]);
+          kt = params.contact.ktOverKn * kn;
+        }
+        const double* h = &hist[3 * k];
+        e += 0.5 * kn * delta * delta + 0.5 * kt * (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+      }
+    }
+    return e;
+  }
+};
+
+// ------------------------------------------------------------------ checkpoint bytes
+
+namespace {
+
+constexpr char kMagic[8] = {'D', 'S', 'E', 'N', 'G', 'C', 'K', '1'};
+
+class Writer {
+ public:
+  explicit Writer(std::vector<std::uint8_t>& out) : out_(out) {}
+  template <typename T>
+  void pod(const T& v) {
+    const auto* p = reinterpret_cast<const std::uint8_t*>(&v);
+    out_.insert(out_.end(), p, p + sizeof(T));
+  }
+  template <typename T>
+  void vec(const std::vector<T>& v) {
+    pod(static_cast<std::uint64_t>(v.size()));
+    const auto* p = reinterpret_cast<const std::uint8_t*>(v.data());
+    out_.insert(out_.end(), p, p + sizeof(T) * v.size());
+  }
+
+ private:
+  std::vector<std::uint8_t>& out_;
+};
+
+class Reader {
+ public:
+  explicit Reader(const std::vector<std::uint8_t>& in) : in_(in) {}
+  template <typename T>
+  void pod(T& v) {
+    need(sizeof(T));
+    std::memcpy(&v, in_.data() + at_, sizeof(T));
+    at_ += sizeof(T);
+  }
+  template <typename T>
+  void vec(std::vector<T>& v) {
+    std::uint64_t n = 0;
+    pod(n);
+    if (n > (in_.size() - at_) / sizeof(T)) throw std::invalid_argument("checkpoint: truncated");
+    v.resize(n);
+    if (n) std::memcpy(v.data(), in_.data() + at_, sizeof(T) * n);
+    at_ += sizeof(T) * n;
+  }
+  bool done() const { return at_ == in_.size(); }
+
+ private:
+  void need(std::size_t k) {
+    if (in_.size() - at_ < k) throw std::invalid_argument("checkpoint: truncated");
+  }
+  const std::vector<std::uint8_t>& in_;
+  std::size_t at_ = 0;
+};
+
+// The physics parameters a checkpoint must agree on (everything but threads and rpm).
+std::vector<double> physicsFingerprint(const SimParams& p) {
+  return {p.drum.radius_m,          p.drum.length_m,          p.big.dMin_m,
+          p.big.dMax_m,             p.small.dMin_m,           p.small.dMax_m,
+          p.material.density_kgpm3, p.material.restitution,   p.material.muParticle,
+          p.material.muCylinder,    p.material.muFaceplate,   p.contact.kn_Npm,
+          p.contact.kt_Npm,         p.contact.collisionTime_s, p.contact.ktOverKn,
+          p.integration.dt_s,       p.integration.gravity_mps2, p.integration.skin_m,
+          p.integration.maxOverlapFraction};
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ Simulation
+
+Simulation::Simulation(const SimParams& params) : impl_(std::make_unique<Impl>(params)) {}
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+const SimParams& Simulation::params() const { return impl_->params; }
+CollisionPeriods Simulation::collisionPeriods() const { return collisionPeriodsOf(impl_->params); }
+int Simulation::threads() const { return impl_->threads; }
+
+std::int64_t Simulation::addParticle(const Eigen::Vector3d& position, double radius_m,
+                                     Species species, const Eigen::Vector3d& velocity) {
+  Impl& s = *impl_;
+  if (!(radius_m > 0.0) || !std::isfinite(radius_m))
+    throw ParameterError("particle.radius_m",
+                         "value " + fmt(radius_m) + " is outside the allowed range (0, inf)");
+  if (2.0 * radius_m >= 2.0 * s.params.drum.radius_m)
+    throw ParameterError("particle.radius_m", "value " + fmt(radius_m) +
+                                                  " does not fit the drum: allowed (0, " +
+                                                  fmt(s.params.drum.radius_m) + ")");
+  const double rho = std::hypot(position.x(), position.y());
+  if (!position.allFinite() || rho >= s.params.drum.radius_m ||
+      std::abs(position.z()) >= 0.5 * s.params.drum.length_m)
+    throw ParameterError("particle.position_m",
+                         "(" + fmt(position.x()) + ", " + fmt(position.y()) + ", " +
+                             fmt(position.z()) + ") is outside the drum (radius " +
+                             fmt(s.params.drum.radius_m) + " m, |z| < " +
+                             fmt(0.5 * s.params.drum.length_m) + " m)");
+  if (!velocity.allFinite()) throw ParameterError("particle.velocity_mps", "non-finite velocity");
+  if (s.n() >= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max() / 16))
+    throw std::length_error("too many particles");
+  // Keep the springs of the existing contacts: save them by id before the list goes.
+  if (s.listValid) {
+    s.saveHistoryById();
+    s.historyMapPending = true;
+    s.listValid = false;
+  }
+  const std::int32_t id = static_cast<std::int32_t>(s.n());
+  const double m = s.params.material.density_kgpm3 * 4.0 / 3.0 * std::numbers::pi * radius_m *
+                   radius_m * radius_m;
+  s.pr.insert(s.pr.end(), {position.x(), position.y(), position.z(), radius_m});
+  s.vel.insert(s.vel.end(), {velocity.x(), velocity.y(), velocity.z()});
+  s.omg.insert(s.omg.end(), {0.0, 0.0, 0.0});
+  s.frc.insert(s.frc.end(), {0.0, 0.0, 0.0});
+  s.trq.insert(s.trq.end(), {0.0, 0.0, 0.0});
+  s.x0.insert(s.x0.end(), {position.x(), position.y(), position.z()});
+  s.wallXi.insert(s.wallXi.end(), 9, 0.0);
+  if (s.recordWall) s.wallRecord.insert(s.wallRecord.end(), 9, 0.0);
+  s.mass.push_back(m);
+  s.invMass.push_back(1.0 / m);
+  s.invInertia.push_back(1.0 / (0.4 * m * radius_m * radius_m));  // I = 2/5 m r^2
+  s.species.push_back(species);
+  s.idOf.push_back(id);
+  s.indexOf.push_back(id);
+  s.listValid = false;
+  s.forcesValid = false;
+  return id;
+}
+
+std::size_t Simulation::particleCount() const { return impl_->n(); }
+void Simulation::setRpm(double rpm) { impl_->setRpm(rpm); }
+double Simulation::drumAngle_rad() const { return impl_->angle_rad; }
+
+Health Simulation::step(std::int64_t nSteps) {
+  Impl& s = *impl_;
+  s.flag = HealthFlag{};
+  for (std::int64_t k = 0; k < nSteps; ++k) {
+    s.stepOnce();
+    if (s.flag.rank != 0) return s.healthFromFlag();
+  }
+  Health h;
+  h.step = s.stepCount;
+  return h;
+}
+
+std::int64_t Simulation::stepCount() const { return impl_->stepCount; }
+double Simulation::time_s() const { return impl_->time_s; }
+double Simulation::kineticEnergy_J() const { return impl_->kinetic(); }
+double Simulation::potentialEnergy_J() const { return impl_->potential(); }
+
+void Simulation::copyState(FrameState& out) const {
+  const Impl& s = *impl_;
+  const std::size_t np = s.n();
+  out.position.resize(np);
+  out.velocity.resize(np);
+  out.angularVelocity.resize(np);
+  out.radius_m.resize(np);
+  out.species.resize(np);
+  for (std::size_t id = 0; id < np; ++id) {
+    const std::size_t i = s.indexOf[id];
+    out.position[id] = {s.pr[4 * i], s.pr[4 * i + 1], s.pr[4 * i + 2]};
+    out.velocity[id] = {s.vel[3 * i], s.vel[3 * i + 1], s.vel[3 * i + 2]};
+    out.angularVelocity[id] = {s.omg[3 * i], s.omg[3 * i + 1], s.omg[3 * i + 2]};
+    out.radius_m[id] = s.pr[4 * i + 3];
+    out.species[id] = s.species[i];
+  }
+}
+
+std::vector<std::uint8_t> Simulation::checkpoint() const {
+  const Impl& s = *impl_;
+  std::vector<std::uint8_t> out;
+  Writer w(out);
+  for (char c : kMagic) w.pod(c);
+  w.vec(physicsFingerprint(s.params));
+  w.pod(s.params.drum.rpm);
+  w.pod(s.stepCount);
+  w.pod(s.time_s);
+  w.pod(s.angle_rad);
+  w.pod(s.gravity);
+  w.pod(s.rebuilds);
+  const std::uint8_t flags = (s.listValid ? 1 : 0) | (s.forcesValid ? 2 : 0);
+  w.pod(flags);
+  w.vec(s.pr);
+  w.vec(s.vel);
+  w.vec(s.omg);
+  w.vec(s.frc);
+  w.vec(s.trq);
+  w.vec(s.mass);
+  w.vec(s.invMass);
+  w.vec(s.invInertia);
+  w.vec(s.species);
+  w.vec(s.idOf);
+  w.vec(s.x0);
+  w.vec(s.wallXi);
+  w.vec(s.nbrOffset);
+  w.vec(s.nbr);
+  w.vec(s.hist);
+  w.vec(s.slabBegin);
+  w.vec(s.cellStart);
+  const int grid[3] = {s.gridNx, s.gridNy, s.gridNz};
+  w.pod(grid);
+  const double cells[3] = {s.cellX, s.cellY, s.cellZ};
+  w.pod(cells);
+  return out;
+}
+
+void Simulation::restore(const std::vector<std::uint8_t>& bytes) {
+  Impl& s = *impl_;
+  Reader r(bytes);
+  char magic[8];
+  for (char& c : magic) r.pod(c);
+  if (std::memcmp(magic, kMagic, 8) != 0) throw std::invalid_argument("checkpoint: not a drumseg engine checkpoint");
+  std::vector<double> fp;
+  r.vec(fp);
+  const std::vector<double> mine = physicsFingerprint(s.params);
+  if (fp.size() != mine.size() || std::memcmp(fp.data(), mine.data(), sizeof(double) * fp.size()) != 0)
+    throw std::invalid_argument("checkpoint: written with other physics parameters than this Simulation's");
+  Impl t(s.params);
+  t.threads = s.threads;
+  t.recordWall = s.recordWall;
+  double rpm = 0;
+  r.pod(rpm);
+  t.setRpm(rpm);
+  r.pod(t.stepCount);
+  r.pod(t.time_s);
+  r.pod(t.angle_rad);
+  r.pod(t.gravity);
+  r.pod(t.rebuilds);
+  std::uint8_t flags = 0;
+  r.pod(flags);
+  t.listValid = flags & 1;
+  t.forcesValid = flags & 2;
+  r.vec(t.pr);
+  r.vec(t.vel);
+  r.vec(t.omg);
+  r.vec(t.frc);
+  r.vec(t.trq);
+  r.vec(t.mass);
+  r.vec(t.invMass);
+  r.vec(t.invInertia);
+  r.vec(t.species);
+  r.vec(t.idOf);
+  r.vec(t.x0);
+  r.vec(t.wallXi);
+  r.vec(t.nbrOffset);
+  r.vec(t.nbr);
+  r.vec(t.hist);
+  r.vec(t.slabBegin);
+  r.vec(t.cellStart);
+  int grid[3];
+  r.pod(grid);
+  double cells[3];
+  r.pod(cells);
+  t.gridNx = grid[0];
+  t.gridNy = grid[1];
+  t.gridNz = grid[2];
+  t.cellX = cells[0];
+  t.cellY = cells[1];
+  t.cellZ = cells[2];
+  const std::size_t np = t.mass.size();
+  if (!r.done() || t.pr.size() != 4 * np || t.vel.size() != 3 * np || t.idOf.size() != np ||
+      t.wallXi.size() != 9 * np || (t.listValid && (t.nbrOffset.size() != np + 1 ||
+                                                     t.hist.size() != 3 * t.nbr.size() ||
+                                                     static_cast<int>(t.slabBegin.size()) != t.gridNx + 1)))
+    throw std::invalid_argument("checkpoint: inconsistent sizes");
+  t.indexOf.assign(np, 0);
+  for (std::size_t i = 0; i < np; ++i) t.indexOf.at(t.idOf[i]) = static_cast<std::int32_t>(i);
+  if (t.recordWall) t.wallRecord.assign(9 * np, 0.0);
+  // Keep the caller's thread count; the slab colouring makes the result independent of it.
+  *impl_ = std::move(t);
+}
+
+std::size_t Simulation::memoryBytes() const {
+  const Impl& s = *impl_;
+  auto b = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
+  std::size_t total = b(s.pr) + b(s.vel) + b(s.omg) + b(s.frc) + b(s.trq) + b(s.mass) +
+                      b(s.invMass) + b(s.invInertia) + b(s.species) + b(s.idOf) + b(s.indexOf) +
+                      b(s.x0) + b(s.wallXi) + b(s.nbrOffset) + b(s.nbr) + b(s.hist) +
+                      b(s.slabBegin) + b(s.cellOf) + b(s.cellStart) + b(s.perm) +
+                      b(s.histMapOffset) + b(s.histMapPartner) + b(s.histMapXi) + b(s.scratchD) +
+                      b(s.scratchI) + b(s.wallRecord);
+  for (const auto& v : s.slabNbr) total += b(v);
+  for (const auto& v : s.slabCount) total += b(v);
+  for (const auto& v : s.slabHist) total += b(v);
+  return total;
+}
+
+// ------------------------------------------------------------------ test access
+
+void SimulationAccess::setGravity(Simulation& sim, const Eigen::Vector3d& g) {
+  for (int d = 0; d < 3; ++d) sim.impl_->gravity[d] = g[d];
+  sim.impl_->forcesValid = false;
+}
+
+std::vector<std::pair<std::int64_t, std::int64_t>> SimulationAccess::neighbourPairs(Simulation& sim) {
+  auto& s = *sim.impl_;
+  s.rebuild();
+  std::vector<std::pair<std::int64_t, std::int64_t>> out;
+  for (std::size_t i = 0; i < s.n(); ++i)
+    for (std::int32_t k = s.nbrOffset[i]; k < s.nbrOffset[i + 1]; ++k) {
+      const std::int64_t a = s.idOf[i], b = s.idOf[s.nbr[k]];
+      out.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void SimulationAccess::recordWallForces(Simulation& sim, bool on) {
+  sim.impl_->recordWall = on;
+  sim.impl_->wallRecord.assign(on ? 9 * sim.impl_->n() : 0, 0.0);
+}
+
+WallContactForce SimulationAccess::lastWallForce(const Simulation& sim, std::int64_t id, Wall wall) {
+  const auto& s = *sim.impl_;
+  if (!s.recordWall) throw std::logic_error("lastWallForce: recordWallForces is off");
+  const double* r = &s.wallRecord[9 * s.indexOf.at(id) + 3 * static_cast<int>(wall)];
+  return {r[0], r[1], r[2]};
+}
+
+Eigen::Vector3d SimulationAccess::wallSpring(const Simulation& sim, std::int64_t id, Wall wall) {
+  const auto& s = *sim.impl_;
+  const double* r = &s.wallXi[9 * s.indexOf.at(id) + 3 * static_cast<int>(wall)];
+  return {r[0], r[1], r[2]};
+}
+
+std::int64_t SimulationAccess::rebuildCount(const Simulation& sim) { return sim.impl_->rebuilds; }
+
+}  // namespace drumseg

@@ -1,0 +1,89 @@
+// Same input -> same bits; restart from checkpoint() continues bit for bit; 1 vs 2 threads.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+#include "engine/simulation.h"
+#include "tests/engine/engine_test_util.h"
+
+namespace drumseg {
+namespace {
+
+using testing::stateOf;
+using testing::testParams;
+
+// A few hundred beads dropped into a small drum turning at 30 rpm: contacts, walls, rebuilds.
+Simulation scene(int threads) {
+  SimParams p = testParams(0.012, 0.005);
+  p.drum.rpm = 30.0;
+  p.integration.threads = threads;
+  Simulation sim(p);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Eigen::Vector3d> placed;
+  std::vector<double> radii;
+  while (placed.size() < 400) {
+    const double r = placed.size() % 3 ? 0.43e-3 : 0.9e-3;
+    const Eigen::Vector3d x(u(rng) * 0.011, u(rng) * 0.011, u(rng) * (0.0025 - r - 1e-5));
+    if (std::hypot(x.x(), x.y()) > 0.012 - r - 1e-5) continue;
+    bool ok = true;
+    for (std::size_t k = 0; k < placed.size() && ok; ++k) ok = (placed[k] - x).norm() > r + radii[k];
+    if (!ok) continue;
+    placed.push_back(x);
+    radii.push_back(r);
+    sim.addParticle(x, r, r > 0.5e-3 ? Species::Big : Species::Small);
+  }
+  return sim;
+}
+
+bool sameBits(const FrameState& a, const FrameState& b) {
+  auto eq = [](const auto& x, const auto& y) {
+    return x.size() == y.size() && std::memcmp(x.data(), y.data(), sizeof(x[0]) * x.size()) == 0;
+  };
+  return eq(a.position, b.position) && eq(a.velocity, b.velocity) &&
+         eq(a.angularVelocity, b.angularVelocity) && eq(a.radius_m, b.radius_m);
+}
+
+TEST(Determinism, RestartFromCheckpointIsBitwiseIdentical) {
+  Simulation a = scene(1);
+  ASSERT_TRUE(a.step(1500).ok());
+  const std::vector<std::uint8_t> bytes = a.checkpoint();
+  ASSERT_TRUE(a.step(1500).ok());
+
+  Simulation b(a.params());
+  b.restore(bytes);
+  EXPECT_EQ(b.stepCount(), 1500);
+  ASSERT_TRUE(b.step(1500).ok());
+  EXPECT_TRUE(sameBits(stateOf(a), stateOf(b)));
+  EXPECT_EQ(a.drumAngle_rad(), b.drumAngle_rad());
+  EXPECT_EQ(a.kineticEnergy_J(), b.kineticEnergy_J());
+  EXPECT_EQ(a.checkpoint(), b.checkpoint());
+}
+
+TEST(Determinism, SameInputSameBitsAndThreadCountDoesNotChangeThem) {
+  Simulation a = scene(1), b = scene(1), c = scene(2);
+  ASSERT_TRUE(a.step(2000).ok());
+  ASSERT_TRUE(b.step(2000).ok());
+  ASSERT_TRUE(c.step(2000).ok());
+  EXPECT_GT(a.kineticEnergy_J(), 0.0);
+  EXPECT_TRUE(sameBits(stateOf(a), stateOf(b)));
+  // The slab colouring sums every force in an order that does not depend on the threads.
+  EXPECT_TRUE(sameBits(stateOf(a), stateOf(c)));
+}
+
+TEST(Determinism, RestoreRefusesOtherPhysicsOrGarbage) {
+  Simulation a = scene(1);
+  ASSERT_TRUE(a.step(10).ok());
+  SimParams other = a.params();
+  other.material.muParticle = 0.5;
+  Simulation b(other);
+  EXPECT_THROW(b.restore(a.checkpoint()), std::invalid_argument);
+  std::vector<std::uint8_t> cut = a.checkpoint();
+  cut.resize(cut.size() / 2);
+  Simulation c(a.params());
+  EXPECT_THROW(c.restore(cut), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace drumseg
