@@ -1,0 +1,280 @@
+#include "study/imaging/validation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+
+namespace drumseg::imaging {
+
+namespace {
+
+double rate(int part, int whole) { return whole > 0 ? static_cast<double>(part) / whole : 0.0; }
+
+double countRate(int detected, int truth) {
+  return truth > 0 ? 1.0 - std::abs(detected - truth) / static_cast<double>(truth) : 0.0;
+}
+
+// Small-particle volume fraction from counts, with the nominal diameters.
+double smallConcentration(int nSmall, int nBig, const ImageMixingOptions& m) {
+  const double vs = nSmall * std::pow(m.smallDiameter_m, 3.0);
+  const double vb = nBig * std::pow(m.bigDiameter_m, 3.0);
+  return vs + vb > 0 ? vs / (vs + vb) : 0.0;
+}
+
+struct FrontBead {
+  double x_px, y_px, radius_px;
+  bool small;
+  int match = -1;  // index of the matched detection
+};
+
+}  // namespace
+
+double RecognitionCounts::bigRecognition() const { return rate(recognisedBig, trueBig); }
+double RecognitionCounts::smallRecognition() const { return rate(recognisedSmall, trueSmall); }
+double RecognitionCounts::bigCountRate() const { return countRate(detectedBig, trueBig); }
+double RecognitionCounts::smallCountRate() const { return countRate(detectedSmall, trueSmall); }
+
+PhotoValidation validatePhotoMethod(std::span<const Eigen::Vector3d> position_m,
+                                    std::span<const double> diameter_m,
+                                    std::span<const std::uint8_t> isSmall, double drumRadius_m,
+                                    double drumLength_m, const PhotoValidationOptions& options) {
+  if (position_m.size() != diameter_m.size() || position_m.size() != isSmall.size()) {
+    throw std::invalid_argument("validatePhotoMethod: position_m, diameter_m and isSmall have "
+                                "sizes " + std::to_string(position_m.size()) + ", " +
+                                std::to_string(diameter_m.size()) + ", " +
+                                std::to_string(isSmall.size()) + " (must be equal)");
+  }
+  if (!(drumLength_m > 0) || !(options.matchRadiusFactor > 0) || !(options.renderDepth_m >= 0)) {
+    throw std::invalid_argument("validatePhotoMethod: drumLength_m, matchRadiusFactor must be "
+                                "> 0 and renderDepth_m >= 0");
+  }
+  const double plateZ_m = 0.5 * drumLength_m;
+  const std::vector<std::uint8_t> front =
+      analysis::frontLayerMask(position_m, diameter_m, drumLength_m, options.surface);
+
+  // The render: beads near the front plate only.
+  std::vector<Eigen::Vector3d> pos;
+  std::vector<double> radius;
+  std::vector<std::uint8_t> small;
+  for (std::size_t i = 0; i < position_m.size(); ++i) {
+    const double gap = plateZ_m - (position_m[i].z() + 0.5 * diameter_m[i]);
+    if (gap > options.renderDepth_m) continue;
+    pos.push_back(position_m[i]);
+    radius.push_back(0.5 * diameter_m[i]);
+    small.push_back(isSmall[i]);
+  }
+  PhotoValidation v;
+  v.photo = render::renderPhoto(pos, radius, small, drumRadius_m, plateZ_m, options.photo);
+  const render::PhotoFrame frame = render::photoFrame(options.photo, drumRadius_m);
+  v.drum = {frame.centreX_px, frame.centreY_px, frame.drumRadius_px};
+  const GrayImage gray = toGray(v.photo);
+
+  // Thresholds: as given, or calibrated on the most bead-covered 150 px window that calibrates.
+  v.spotsUsed = options.spots;
+  if (options.calibrate) {
+    const int size = options.calibrationSize_px;
+    const double r = v.drum.radius_px - options.spots.maskMargin_px;
+    std::vector<std::tuple<double, int, int>> windows;  // (-covered fraction, x0, y0)
+    for (int y0 = 0; y0 + size <= gray.height; y0 += size / 2) {
+      for (int x0 = 0; x0 + size <= gray.width; x0 += size / 2) {
+        bool inside = true;
+        for (auto [cx, cy] : {std::pair{x0, y0}, {x0 + size, y0}, {x0, y0 + size},
+                              {x0 + size, y0 + size}}) {
+          inside = inside && std::hypot(cx - v.drum.centreX_px, cy - v.drum.centreY_px) < r;
+        }
+        if (!inside) continue;
+        int covered = 0;
+        for (int y = y0; y < y0 + size; ++y) {
+          for (int x = x0; x < x0 + size; ++x) covered += gray.at(x, y) >= 100;
+        }
+        windows.emplace_back(-static_cast<double>(covered) / (size * size), x0, y0);
+      }
+    }
+    std::sort(windows.begin(), windows.end());
+    std::string lastError = "no 150 px window fits inside the drum";
+    bool done = false;
+    for (std::size_t k = 0; k < windows.size() && k < 20 && !done; ++k) {
+      try {
+        const auto [neg, x0, y0] = windows[k];
+        v.spotsUsed = calibrateSpots(gray, v.drum, x0, y0, size, options.spots).options;
+        v.calibrationX_px = x0;
+        v.calibrationY_px = y0;
+        done = true;
+      } catch (const std::runtime_error& e) {
+        lastError = e.what();
+      }
+    }
+    if (!done) throw std::runtime_error("validatePhotoMethod: calibration failed: " + lastError);
+  }
+  v.detections = detectBrightSpots(gray, v.drum, v.spotsUsed);
+
+  // True front beads in pixels, and the matching.
+  std::vector<FrontBead> beads;
+  for (std::size_t i = 0; i < position_m.size(); ++i) {
+    if (!front[i]) continue;
+    beads.push_back({frame.toPxX(position_m[i].x()), frame.toPxY(position_m[i].y()),
+                     0.5 * diameter_m[i] * frame.pxPerMetre, isSmall[i] != 0});
+  }
+  double maxReach = 1.0;
+  for (const FrontBead& b : beads) maxReach = std::max(maxReach, b.radius_px);
+  maxReach *= options.matchRadiusFactor;
+  const int cellsX = static_cast<int>(std::ceil(gray.width / maxReach)) + 1;
+  const int cellsY = static_cast<int>(std::ceil(gray.height / maxReach)) + 1;
+  std::vector<std::vector<int>> cells(static_cast<std::size_t>(cellsX) * cellsY);
+  auto cellOf = [&](double x, double y) {
+    const int cx = std::clamp(static_cast<int>(x / maxReach), 0, cellsX - 1);
+    const int cy = std::clamp(static_cast<int>(y / maxReach), 0, cellsY - 1);
+    return std::pair{cx, cy};
+  };
+  for (std::size_t b = 0; b < beads.size(); ++b) {
+    auto [cx, cy] = cellOf(beads[b].x_px, beads[b].y_px);
+    cells[static_cast<std::size_t>(cy) * cellsX + cx].push_back(static_cast<int>(b));
+  }
+  std::vector<std::tuple<double, int, int>> pairs;  // (distance, detection, bead)
+  for (std::size_t d = 0; d < v.detections.size(); ++d) {
+    auto [cx, cy] = cellOf(v.detections[d].x_px, v.detections[d].y_px);
+    for (int gy = std::max(0, cy - 1); gy <= std::min(cellsY - 1, cy + 1); ++gy) {
+      for (int gx = std::max(0, cx - 1); gx <= std::min(cellsX - 1, cx + 1); ++gx) {
+        for (int b : cells[static_cast<std::size_t>(gy) * cellsX + gx]) {
+          const double dist = std::hypot(v.detections[d].x_px - beads[b].x_px,
+                                         v.detections[d].y_px - beads[b].y_px);
+          if (dist <= options.matchRadiusFactor * beads[b].radius_px) {
+            pairs.emplace_back(dist, static_cast<int>(d), b);
+          }
+        }
+      }
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<int> detectionMatch(v.detections.size(), -1);
+  for (const auto& [dist, d, b] : pairs) {
+    if (detectionMatch[d] >= 0 || beads[b].match >= 0) continue;
+    detectionMatch[d] = b;
+    beads[b].match = d;
+  }
+
+  // Counts over a window [x0, x1) x [y0, y1) of the picture.
+  auto countIn = [&](double x0, double y0, double x1, double y1) {
+    RecognitionCounts c;
+    auto in = [&](double x, double y) { return x >= x0 && x < x1 && y >= y0 && y < y1; };
+    for (const FrontBead& b : beads) {
+      if (!in(b.x_px, b.y_px)) continue;
+      (b.small ? c.trueSmall : c.trueBig)++;
+      if (b.match < 0) continue;
+      const bool seenSmall = v.detections[b.match].beadClass == BeadClass::Small;
+      if (b.small) {
+        (seenSmall ? c.recognisedSmall : c.smallSeenAsBig)++;
+      } else {
+        (seenSmall ? c.bigSeenAsSmall : c.recognisedBig)++;
+      }
+    }
+    for (std::size_t d = 0; d < v.detections.size(); ++d) {
+      if (!in(v.detections[d].x_px, v.detections[d].y_px)) continue;
+      (v.detections[d].beadClass == BeadClass::Small ? c.detectedSmall : c.detectedBig)++;
+      if (detectionMatch[d] < 0) c.unmatchedDetections++;
+    }
+    return c;
+  };
+  v.whole = countIn(0, 0, gray.width, gray.height);
+  if (v.whole.trueBig == 0 || v.whole.trueSmall == 0) {
+    throw std::invalid_argument("validatePhotoMethod: the front layer holds " +
+                                std::to_string(v.whole.trueBig) + " big and " +
+                                std::to_string(v.whole.trueSmall) +
+                                " small beads; both species are needed");
+  }
+  for (const FrontBead& b : beads) {
+    const bool ok = b.match >= 0 &&
+                    (v.detections[b.match].beadClass == BeadClass::Small) == b.small;
+    if (!ok) v.notRecognised_px.push_back({b.x_px, b.y_px});
+  }
+  ImageMixingOptions mixing = options.mixing;
+  mixing.drumRadius_m = drumRadius_m;
+  v.smallConcentrationTrue = smallConcentration(v.whole.trueSmall, v.whole.trueBig, mixing);
+  v.smallConcentrationImage =
+      smallConcentration(v.whole.detectedSmall, v.whole.detectedBig, mixing);
+  v.smallConcentrationError =
+      std::abs(v.smallConcentrationImage - v.smallConcentrationTrue) / v.smallConcentrationTrue;
+
+  v.imageIndex = imageMixingIndex(v.detections, v.drum, mixing);
+  const double dSmallRef = analysis::meanSmallDiameter(diameter_m, isSmall);
+  v.surfaceIndex = analysis::bulkAndSurfaceMixing(position_m, diameter_m, isSmall, drumRadius_m,
+                                                  drumLength_m, dSmallRef, mixing.grid,
+                                                  options.surface)
+                       .surface;
+  v.indexError = std::abs(v.imageIndex.weightedLacey - v.surfaceIndex.weightedLacey);
+  v.indexRelativeError =
+      v.surfaceIndex.weightedLacey > 0 ? v.indexError / v.surfaceIndex.weightedLacey : 0.0;
+
+  // Random sub-images inside the drum holding at least subImageMinBeads front beads.
+  const int size = options.subImageSize_px;
+  v.subImageSize_px = size;
+  if (options.subImages > 0 && size >= 8) {
+    std::mt19937_64 rng(options.subImageSeed);
+    const double r = v.drum.radius_px - v.spotsUsed.maskMargin_px;
+    std::uniform_real_distribution<double> ux(v.drum.centreX_px - r, v.drum.centreX_px + r - size);
+    std::uniform_real_distribution<double> uy(v.drum.centreY_px - r, v.drum.centreY_px + r - size);
+    double errorSum = 0;
+    for (int attempt = 0; attempt < 20000 && v.subImagesUsed < options.subImages; ++attempt) {
+      const int x0 = static_cast<int>(std::floor(ux(rng)));
+      const int y0 = static_cast<int>(std::floor(uy(rng)));
+      bool inside = x0 >= 0 && y0 >= 0 && x0 + size <= gray.width && y0 + size <= gray.height;
+      for (auto [cx, cy] : {std::pair{x0, y0}, {x0 + size, y0}, {x0, y0 + size},
+                            {x0 + size, y0 + size}}) {
+        inside = inside && std::hypot(cx - v.drum.centreX_px, cy - v.drum.centreY_px) < r;
+      }
+      if (!inside) continue;
+      const RecognitionCounts c = countIn(x0, y0, x0 + size, y0 + size);
+      if (c.trueBig + c.trueSmall < options.subImageMinBeads) continue;
+      v.subImageCorners.push_back({x0, y0});
+      ++v.subImagesUsed;
+      RecognitionCounts& t = v.subImageTotals;
+      t.trueBig += c.trueBig;
+      t.trueSmall += c.trueSmall;
+      t.detectedBig += c.detectedBig;
+      t.detectedSmall += c.detectedSmall;
+      t.recognisedBig += c.recognisedBig;
+      t.recognisedSmall += c.recognisedSmall;
+      t.bigSeenAsSmall += c.bigSeenAsSmall;
+      t.smallSeenAsBig += c.smallSeenAsBig;
+      t.unmatchedDetections += c.unmatchedDetections;
+      const double cTrue = smallConcentration(c.trueSmall, c.trueBig, mixing);
+      const double cImage = smallConcentration(c.detectedSmall, c.detectedBig, mixing);
+      errorSum += cTrue > 0 ? std::abs(cImage - cTrue) / cTrue : 0.0;
+    }
+    if (v.subImagesUsed > 0) v.subImageMeanConcentrationError = errorSum / v.subImagesUsed;
+  }
+  return v;
+}
+
+render::Image validationFigure(const PhotoValidation& validation) {
+  render::Image out = annotate(validation.photo, validation.detections, validation.drum);
+  auto plot = [&](int x, int y, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+    if (x < 0 || y < 0 || x >= out.width || y >= out.height) return;
+    std::uint8_t* p = out.at(x, y);
+    p[0] = r;
+    p[1] = g;
+    p[2] = b;
+  };
+  for (const auto& m : validation.notRecognised_px) {
+    const int x = static_cast<int>(std::floor(m[0])), y = static_cast<int>(std::floor(m[1]));
+    for (int k = -4; k <= 4; ++k) {
+      plot(x + k, y + k, 255, 255, 0);
+      plot(x + k, y - k, 255, 255, 0);
+    }
+  }
+  const int size = validation.subImageSize_px;
+  for (const auto& c : validation.subImageCorners) {
+    for (int k = 0; k <= size; ++k) {
+      plot(c[0] + k, c[1], 255, 255, 255);
+      plot(c[0] + k, c[1] + size, 255, 255, 255);
+      plot(c[0], c[1] + k, 255, 255, 255);
+      plot(c[0] + size, c[1] + k, 255, 255, 255);
+    }
+  }
+  return out;
+}
+
+}  // namespace drumseg::imaging

@@ -1,0 +1,96 @@
+// Validation of the bright-spot method on a bed whose truth we know, as the paper did on 19
+// sub-images of 150x150 px (seed, "Experimental method": recognition 99.55% big, 99.29% small,
+// small-particle concentration error 1.74%, index error 0.87%).
+//
+// The bed (a simulation frame) is rendered photo-like (render/photo.h), the bright spots are
+// detected (bright_spots.h), and detections are matched to the TRUE FRONT-LAYER beads (the
+// particles of analysis::frontLayerMask, what the particle-based surface index uses):
+//   matching: every (detection, front bead) pair closer than matchRadiusFactor x the bead's
+//   radius, taken in order of increasing distance, each detection and bead used once.
+//   recognised: a front bead matched by a detection of its own class.
+//   recognition rate (ours) = recognised / front beads of that species;
+//   count rate (the paper's 1540 -> 1547 = 99.55%) = 1 - |detected - true| / true.
+//   small concentration c = Ns ds^3 / (Ns ds^3 + Nb db^3) with the nominal diameters of
+//   ImageMixingOptions for truth and image alike (so only the counts differ);
+//   concentration error = |c_image - c_true| / c_true.
+//   index error = |M_image - M_surface|, M_surface = analysis::bulkAndSurfaceMixing(...).surface
+//   on the same grid, with dSmallRef = the mean small diameter of the bed.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "render/photo.h"
+#include "study/analysis/mixing.h"
+#include "study/imaging/bright_spots.h"
+
+namespace drumseg::imaging {
+
+struct PhotoValidationOptions {
+  render::PhotoOptions photo;        // picture size, noise, illumination, seed
+  SpotOptions spots;                 // used as given unless calibrate
+  bool calibrate = false;            // pick the thresholds from one sub-image first
+  int calibrationSize_px = 150;      // the paper's sub-image size
+  ImageMixingOptions mixing;         // nominal diameters and the grid (drumRadius_m is the bed's)
+  analysis::SurfaceLayerRule surface;
+  double renderDepth_m = 3e-3;       // beads whose front is deeper behind the plate are not drawn
+  double matchRadiusFactor = 1.0;    // detection within this x bead radius of its centre
+  int subImages = 19;
+  int subImageSize_px = 150;
+  int subImageMinBeads = 20;         // a sub-image must hold this many front beads
+  std::uint64_t subImageSeed = 19;
+};
+
+struct RecognitionCounts {
+  int trueBig = 0, trueSmall = 0;              // front-layer beads
+  int detectedBig = 0, detectedSmall = 0;
+  int recognisedBig = 0, recognisedSmall = 0;  // matched with the right class
+  int bigSeenAsSmall = 0, smallSeenAsBig = 0;  // matched with the wrong class
+  int unmatchedDetections = 0;                 // false positives (deeper beads, split spots)
+  double bigRecognition() const;   // recognisedBig / trueBig
+  double smallRecognition() const;
+  double bigCountRate() const;     // 1 - |detectedBig - trueBig| / trueBig (the paper's)
+  double smallCountRate() const;
+};
+
+struct PhotoValidation {
+  DrumCircle drum;                 // where the drum is in the picture (known from the render)
+  SpotOptions spotsUsed;           // as given or calibrated
+  int calibrationX_px = -1, calibrationY_px = -1;  // calibration window, when calibrated
+  RecognitionCounts whole;         // the whole picture
+  double smallConcentrationTrue = 0, smallConcentrationImage = 0;
+  double smallConcentrationError = 0;   // relative
+  analysis::MixingResult imageIndex;    // from the detections
+  analysis::MixingResult surfaceIndex;  // particle-based, front layer
+  double indexError = 0;                // |M_image - M_surface|, weighted Lacey
+  double indexRelativeError = 0;        // indexError / M_surface
+  // The random sub-images (paper: 19 of 150x150 px), totals over them.
+  int subImagesUsed = 0;
+  RecognitionCounts subImageTotals;
+  double subImageMeanConcentrationError = 0;  // mean over sub-images of the relative error
+  std::vector<std::array<int, 2>> subImageCorners;  // upper-left corners, px
+  int subImageSize_px = 0;
+  render::Image photo;                   // the render
+  std::vector<Detection> detections;
+  std::vector<std::array<double, 2>> notRecognised_px;  // front beads missed or misclassified
+};
+
+// position_m: 3D centres (z along the drum axis, front plate at +drumLength_m / 2); diameter_m;
+// isSmall: 1 for the small species. Throws std::invalid_argument for mismatched sizes or when
+// the bed has no front-layer bead of some species.
+PhotoValidation validatePhotoMethod(std::span<const Eigen::Vector3d> position_m,
+                                    std::span<const double> diameter_m,
+                                    std::span<const std::uint8_t> isSmall, double drumRadius_m,
+                                    double drumLength_m, const PhotoValidationOptions& options);
+
+// Figure-ready annotated picture of a validation: the render with detections marked by class
+// (annotate(): big cyan rings, small red rings, drum circle green), front beads that were not
+// recognised (missed or wrong class) marked with a yellow cross, and the sub-image windows framed
+// in white.
+render::Image validationFigure(const PhotoValidation& validation);
+
+}  // namespace drumseg::imaging
