@@ -1,0 +1,833 @@
+#include "study/config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include "study/hash.h"
+
+namespace drumseg::study {
+namespace fs = std::filesystem;
+
+std::string Location::str() const {
+  if (line <= 0) return file;
+  return file + ":" + std::to_string(line);
+}
+
+std::string formatNumber(double v) {
+  char buf[64];
+  auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
+}
+
+std::string engineVersion() {
+#ifdef DRUMSEG_VERSION
+  return DRUMSEG_VERSION;
+#else
+  return "unversioned";
+#endif
+}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+enum class Type { Number, Integer, Unsigned, Text };
+// Bed: hashed into the bed id (and so into every run id using it). Run: run id only.
+// Analysis: neither (changing it reruns only analyses).
+enum class Scope { Bed, Run, Analysis };
+
+struct Value {
+  double number = 0.0;
+  long long integer = 0;
+  std::uint64_t unsignedInt = 0;
+  std::string text;  // canonical text
+};
+
+struct KeyDef {
+  std::string key;
+  Type type;
+  double lo, hi;
+  bool loOpen, hiOpen;
+  std::vector<std::string> choices;  // Type::Text
+  Scope scope;
+  std::string engineField;  // ParameterError::field() the engine uses for it ("" if none)
+  std::string fallback;     // default, as text (for `drumseg keys`)
+  std::string doc;
+  std::function<void(RunSpec&, const Value&)> set;
+  std::function<std::string(const RunSpec&)> get;  // canonical text of the resolved value
+};
+
+std::string rangeText(const KeyDef& d) {
+  if (d.type == Type::Text) {
+    std::string s = "one of ";
+    for (std::size_t i = 0; i < d.choices.size(); ++i) s += (i ? ", " : "") + d.choices[i];
+    return s;
+  }
+  auto num = [&](double v) {
+    if (std::isinf(v)) return std::string(v > 0 ? "inf" : "-inf");
+    return formatNumber(v);
+  };
+  return std::string(d.loOpen ? "(" : "[") + num(d.lo) + ", " + num(d.hi) + (d.hiOpen ? ")" : "]");
+}
+
+using Setter = std::function<void(RunSpec&, const Value&)>;
+using Getter = std::function<std::string(const RunSpec&)>;
+
+KeyDef number(std::string key, double lo, bool loOpen, double hi, bool hiOpen, Scope scope,
+              std::string engineField, std::string doc, std::function<double&(RunSpec&)> ref) {
+  KeyDef d{std::move(key), Type::Number, lo, hi, loOpen, hiOpen, {}, scope,
+           std::move(engineField), "", std::move(doc), {}, {}};
+  d.set = [ref](RunSpec& r, const Value& v) { ref(r) = v.number; };
+  d.get = [ref](const RunSpec& r) { return formatNumber(ref(const_cast<RunSpec&>(r))); };
+  RunSpec probe;
+  d.fallback = formatNumber(ref(probe));
+  return d;
+}
+
+KeyDef analysisKey(std::string name, Type type, double lo, bool loOpen, double hi, bool hiOpen,
+                   std::vector<std::string> choices, std::string fallback, std::string doc) {
+  KeyDef d{"analysis." + name, type, lo, hi, loOpen, hiOpen, std::move(choices), Scope::Analysis,
+           "", fallback, std::move(doc), {}, {}};
+  d.set = [name](RunSpec& r, const Value& v) { r.analysis[name] = v.text; };
+  d.get = [name](const RunSpec& r) { return r.analysis.at(name); };
+  return d;
+}
+
+const std::vector<KeyDef>& schema() {
+  static const std::vector<KeyDef> keys = [] {
+    std::vector<KeyDef> k;
+    const Scope B = Scope::Bed, R = Scope::Run;
+    k.push_back(number("drum.radius_m", 0, true, 10, false, B, "drum.radius_m",
+                       "cylinder radius R (paper: 0.1)", [](RunSpec& r) -> double& { return r.sim.drum.radius_m; }));
+    k.push_back(number("drum.length_m", 0, true, 10, false, B, "drum.length_m",
+                       "faceplate spacing L (paper: 0.01)", [](RunSpec& r) -> double& { return r.sim.drum.length_m; }));
+    k.push_back(number("drum.rpm", 0, true, 1000, false, R, "drum.rpm",
+                       "simulated drum speed; or give drum.paper_rpm",
+                       [](RunSpec& r) -> double& { return r.sim.drum.rpm; }));
+    k.push_back(number("drum.paper_rpm", 0, true, 1000, false, R, "",
+                       "speed in the reference drum; rpm = paper_rpm * sqrt(R_ref / R) with "
+                       "drum.froude_reference_radius_m (same Froude number), else rpm = paper_rpm",
+                       [](RunSpec& r) -> double& { return r.paperRpm; }));
+    k.push_back(number("drum.froude_reference_radius_m", 0, true, 10, false, R, "",
+                       "radius of the drum whose Froude numbers drum.paper_rpm reproduces (paper: 0.1)",
+                       [](RunSpec& r) -> double& { return r.froudeReferenceRadius_m; }));
+    k.push_back(number("beads.big.d_min_m", 0, true, 0.1, false, B, "big.dMin_m",
+                       "big bead diameter, lower bound (uniform)", [](RunSpec& r) -> double& { return r.sim.big.dMin_m; }));
+    k.push_back(number("beads.big.d_max_m", 0, true, 0.1, false, B, "big.dMax_m",
+                       "big bead diameter, upper bound", [](RunSpec& r) -> double& { return r.sim.big.dMax_m; }));
+    k.push_back(number("beads.small.d_min_m", 0, true, 0.1, false, B, "small.dMin_m",
+                       "small bead diameter, lower bound", [](RunSpec& r) -> double& { return r.sim.small.dMin_m; }));
+    k.push_back(number("beads.small.d_max_m", 0, true, 0.1, false, B, "small.dMax_m",
+                       "small bead diameter, upper bound", [](RunSpec& r) -> double& { return r.sim.small.dMax_m; }));
+    k.push_back(number("material.density_kgpm3", 0, true, 1e5, false, B, "material.density_kgpm3",
+                       "bead density", [](RunSpec& r) -> double& { return r.sim.material.density_kgpm3; }));
+    k.push_back(number("material.restitution", 0, true, 1, false, B, "material.restitution",
+                       "coefficient of restitution, every pair and wall", [](RunSpec& r) -> double& { return r.sim.material.restitution; }));
+    k.push_back(number("material.friction_particle", 0, false, 10, false, B, "material.muParticle",
+                       "particle-particle sliding friction", [](RunSpec& r) -> double& { return r.sim.material.muParticle; }));
+    k.push_back(number("material.friction_cylinder", 0, false, 10, false, B, "material.muCylinder",
+                       "particle-cylinder wall sliding friction", [](RunSpec& r) -> double& { return r.sim.material.muCylinder; }));
+    k.push_back(number("material.friction_faceplate", 0, false, 10, false, B, "material.muFaceplate",
+                       "particle-faceplate sliding friction", [](RunSpec& r) -> double& { return r.sim.material.muFaceplate; }));
+    k.push_back(number("contact.kn_Npm", 0, true, 1e12, false, B, "contact.kn_Npm",
+                       "normal stiffness (kt follows as kt_over_kn * kn unless kt_Npm is given)",
+                       [](RunSpec& r) -> double& { return r.sim.contact.kn_Npm; }));
+    k.push_back(number("contact.kt_Npm", 0, false, 1e12, false, B, "contact.kt_Npm",
+                       "tangential stiffness", [](RunSpec& r) -> double& { return r.sim.contact.kt_Npm; }));
+    k.push_back(number("contact.collision_time_s", 0, false, 1, false, B, "contact.collisionTime_s",
+                       "> 0: each pair's kn from this normal collision period", [](RunSpec& r) -> double& { return r.sim.contact.collisionTime_s; }));
+    k.push_back(number("contact.kt_over_kn", 0, false, 10, false, B, "contact.ktOverKn",
+                       "kt / kn", [](RunSpec& r) -> double& { return r.sim.contact.ktOverKn; }));
+    k.push_back(number("integration.dt_s", 0, true, 1e-2, false, B, "integration.dt_s",
+                       "time step (paper: 2e-5)", [](RunSpec& r) -> double& { return r.sim.integration.dt_s; }));
+    k.push_back(number("integration.gravity_mps2", 0, false, 100, false, B, "integration.gravity_mps2",
+                       "gravity along -y", [](RunSpec& r) -> double& { return r.sim.integration.gravity_mps2; }));
+    k.push_back(number("integration.skin_m", 0, false, 0.1, false, B, "integration.skin_m",
+                       "Verlet skin of the neighbour list", [](RunSpec& r) -> double& { return r.sim.integration.skin_m; }));
+    k.push_back(number("integration.max_overlap_fraction", 0, true, 1, false, B,
+                       "integration.maxOverlapFraction", "health: overlap / smaller radius that stops a run",
+                       [](RunSpec& r) -> double& { return r.sim.integration.maxOverlapFraction; }));
+    {
+      KeyDef d{"integration.threads", Type::Integer, 0, 1024, false, false, {}, B, "integration.threads",
+               "0", "OpenMP threads per run, 0 = all cores (results are bitwise reproducible for a "
+               "fixed thread count)", {}, {}};
+      d.set = [](RunSpec& r, const Value& v) { r.sim.integration.threads = static_cast<int>(v.integer); };
+      d.get = [](const RunSpec& r) { return std::to_string(r.sim.integration.threads); };
+      k.push_back(d);
+    }
+    k.push_back(number("fill.fill_fraction", 0, true, 1, true, B, "fill.fillFraction",
+                       "share of the cross-section under the fill line (paper: 0.5)", [](RunSpec& r) -> double& { return r.fill.fillFraction; }));
+    k.push_back(number("fill.volume_ratio", 0, true, 1000, false, B, "fill.volumeRatio",
+                       "small : big solid volume (paper: 1, 1/2, 1/3); fractions like 1/3 are read exactly",
+                       [](RunSpec& r) -> double& { return r.fill.volumeRatio; }));
+    k.push_back(number("fill.packing_fraction", 0, true, 0.74, false, B, "fill.packingFraction",
+                       "assumed bed packing used to count the beads", [](RunSpec& r) -> double& { return r.fill.packingFraction; }));
+    {
+      KeyDef d{"fill.seed", Type::Unsigned, 0, 1.8446744073709552e19, false, false, {}, B, "fill.seed",
+               "1", "random seed of the bed (bead sizes and positions)", {}, {}};
+      d.set = [](RunSpec& r, const Value& v) { r.fill.seed = v.unsignedInt; };
+      d.get = [](const RunSpec& r) { return std::to_string(r.fill.seed); };
+      k.push_back(d);
+    }
+    k.push_back(number("fill.settle_kinetic_energy_J", 0, true, 1, false, B, "fill.settleKineticEnergy_J",
+                       "mean kinetic energy per bead that counts as settled", [](RunSpec& r) -> double& { return r.fill.settleKineticEnergy_J; }));
+    k.push_back(number("fill.max_settle_time_s", 0, true, 1000, false, B, "fill.maxSettleTime_s",
+                       "simulated time limit of each settling phase", [](RunSpec& r) -> double& { return r.fill.maxSettleTime_s; }));
+    k.push_back(number("run.revolutions", 0, true, 1e4, false, R, "",
+                       "revolutions simulated after settling", [](RunSpec& r) -> double& { return r.run.revolutions; }));
+    {
+      KeyDef d{"run.frames_per_revolution", Type::Integer, 1, 1e4, false, false, {}, R, "", "20",
+               "frames written per revolution", {}, {}};
+      d.set = [](RunSpec& r, const Value& v) { r.run.framesPerRevolution = static_cast<int>(v.integer); };
+      d.get = [](const RunSpec& r) { return std::to_string(r.run.framesPerRevolution); };
+      k.push_back(d);
+    }
+    k.push_back(number("run.checkpoint_every_revolutions", 0, true, 1e4, false, R, "",
+                       "checkpoint cadence (rounded to whole frames)", [](RunSpec& r) -> double& { return r.run.checkpointEveryRevolutions; }));
+    k.push_back(analysisKey("cell_size_m", Type::Number, 0, true, 1, false, {}, "0.01",
+                            "side of the square mixing-index cells (paper Fig. 4)"));
+    k.push_back(analysisKey("min_occupancy", Type::Number, 0, false, 1e9, false, {}, "10",
+                            "cells with fewer equivalent small particles are skipped"));
+    k.push_back(analysisKey("surface_rule", Type::Text, 0, false, 0, false,
+                            {"touching_front", "front_slab"}, "touching_front",
+                            "surface layer: touching_front = z + r >= L/2 - surface_tolerance_m; "
+                            "front_slab = z >= L/2 - surface_tolerance_m"));
+    k.push_back(analysisKey("surface_tolerance_m", Type::Number, 0, false, 0.1, false, {}, "5e-05",
+                            "tolerance (touching_front) or slab depth (front_slab) of the surface layer"));
+    k.push_back(analysisKey("steady_state_revolutions", Type::Number, 0, true, 1e4, false, {}, "3",
+                            "the last this many revolutions are averaged as the steady state"));
+    return k;
+  }();
+  return keys;
+}
+
+const KeyDef* findKey(const std::string& key) {
+  for (const auto& d : schema())
+    if (d.key == key) return &d;
+  return nullptr;
+}
+
+bool isSection(const std::string& path) {
+  for (const auto& d : schema())
+    if (d.key.size() > path.size() && d.key.compare(0, path.size(), path) == 0 && d.key[path.size()] == '.')
+      return true;
+  return false;
+}
+
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1] ? 1 : 0)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string suggestion(const std::string& key) {
+  std::string best;
+  std::size_t bestD = 4;
+  for (const auto& d : schema()) {
+    std::size_t e = editDistance(key, d.key);
+    if (e < bestD) bestD = e, best = d.key;
+  }
+  std::string s;
+  if (!best.empty()) s = " (did you mean '" + best + "'?)";
+  // The keys of the section it sits in, so the user sees what is allowed.
+  std::string section = key.substr(0, key.rfind('.') == std::string::npos ? 0 : key.rfind('.'));
+  if (!section.empty() && isSection(section)) {
+    s += "; keys in '" + section + "':";
+    for (const auto& d : schema())
+      if (d.key.compare(0, section.size() + 1, section + ".") == 0) s += " " + d.key.substr(section.size() + 1);
+  }
+  return s;
+}
+
+// Collects problems, in order, without repeats (a base value is checked once per run).
+struct Problems {
+  std::vector<std::string> lines;
+  std::set<std::string> seen;
+  void add(const std::string& s) {
+    if (seen.insert(s).second) lines.push_back(s);
+  }
+  void throwIfAny() const {
+    if (lines.empty()) return;
+    std::string all;
+    for (const auto& l : lines) all += (all.empty() ? "" : "\n") + l;
+    throw StudyError(all);
+  }
+};
+
+Location locOf(const YAML::Node& n, const std::string& file) { return {file, n.Mark().line + 1}; }
+
+std::string nodeText(const YAML::Node& n) {
+  if (n.IsScalar()) return n.Scalar();
+  if (n.IsMap()) return "(a mapping)";
+  if (n.IsSequence()) return "(a list)";
+  return "(nothing)";
+}
+
+// One scalar as written, with its place.
+struct Entry {
+  YAML::Node node;
+  Location loc;
+};
+using Flat = std::map<std::string, Entry>;
+
+struct Parsed {
+  const KeyDef* def = nullptr;
+  Value value;
+  Location loc;
+  std::string written;  // the text as written in the file
+};
+
+bool parseDouble(const std::string& s, double& out) {
+  if (s.empty()) return false;
+  const char* b = s.c_str();
+  char* end = nullptr;
+  out = std::strtod(b, &end);
+  return end != b && *end == '\0' && std::isfinite(out);
+}
+
+// Reads one scalar of the key's type and range; adds a problem and returns false otherwise.
+bool parseValue(const KeyDef& d, const YAML::Node& n, const Location& loc, Parsed& out, Problems& pr) {
+  out.def = &d;
+  out.loc = loc;
+  const std::string head = loc.str() + ": key '" + d.key + "' = " + nodeText(n) + ": ";
+  if (!n.IsScalar()) {
+    pr.add(head + "expected a single value, allowed range " + rangeText(d));
+    return false;
+  }
+  const std::string s = n.Scalar();
+  out.written = s;
+  switch (d.type) {
+    case Type::Number: {
+      double v = 0;
+      std::size_t slash = s.find('/');
+      bool ok;
+      if (slash != std::string::npos) {  // an exact fraction such as 1/3
+        double a = 0, b = 0;
+        ok = parseDouble(s.substr(0, slash), a) && parseDouble(s.substr(slash + 1), b) && b != 0;
+        v = ok ? a / b : 0;
+      } else {
+        ok = parseDouble(s, v);
+      }
+      if (!ok) {
+        pr.add(head + "expected a number, allowed range " + rangeText(d));
+        return false;
+      }
+      bool inRange = (d.loOpen ? v > d.lo : v >= d.lo) && (d.hiOpen ? v < d.hi : v <= d.hi);
+      if (!inRange) {
+        pr.add(head + "allowed range " + rangeText(d));
+        return false;
+      }
+      out.value.number = v;
+      out.value.text = formatNumber(v);
+      return true;
+    }
+    case Type::Integer:
+    case Type::Unsigned: {
+      const char* b = s.c_str();
+      char* end = nullptr;
+      errno = 0;
+      bool ok = !s.empty();
+      if (d.type == Type::Integer) {
+        long long v = std::strtoll(b, &end, 10);
+        ok = ok && end != b && *end == '\0' && errno == 0;
+        if (ok && (v < d.lo || v > d.hi)) {
+          pr.add(head + "allowed range " + rangeText(d));
+          return false;
+        }
+        out.value.integer = v;
+        out.value.text = std::to_string(v);
+      } else {
+        ok = ok && s[0] != '-';
+        unsigned long long v = std::strtoull(b, &end, 10);
+        ok = ok && end != b && *end == '\0' && errno == 0;
+        out.value.unsignedInt = v;
+        out.value.text = std::to_string(v);
+      }
+      if (!ok) {
+        pr.add(head + "expected " + (d.type == Type::Integer ? "an integer" : "an unsigned integer") +
+               ", allowed range " + rangeText(d));
+        return false;
+      }
+      return true;
+    }
+    case Type::Text:
+      if (std::find(d.choices.begin(), d.choices.end(), s) == d.choices.end()) {
+        pr.add(head + "allowed values: " + rangeText(d));
+        return false;
+      }
+      out.value.text = s;
+      return true;
+  }
+  return false;
+}
+
+void flattenSection(const YAML::Node& n, const std::string& prefix, const std::string& file, Flat& out,
+                    Problems& pr) {
+  for (auto it = n.begin(); it != n.end(); ++it) {
+    const std::string name = it->first.Scalar();
+    const std::string key = prefix + "." + name;
+    const YAML::Node v = it->second;
+    if (const KeyDef* d = findKey(key)) {
+      if (v.IsNull()) {
+        pr.add(locOf(it->first, file).str() + ": key '" + key + "' has no value, allowed range " + rangeText(*d));
+        continue;
+      }
+      out[key] = Entry{v, locOf(v, file)};
+    } else if (isSection(key)) {
+      if (v.IsMap()) {
+        flattenSection(v, key, file, out, pr);
+      } else if (!v.IsNull()) {
+        std::string keys;
+        for (const auto& d : schema())
+          if (d.key.compare(0, key.size() + 1, key + ".") == 0) keys += " " + d.key.substr(key.size() + 1);
+        pr.add(locOf(v, file).str() + ": key '" + key + "' = " + nodeText(v) + ": expected a mapping with keys:" + keys);
+      }
+    } else {
+      pr.add(locOf(it->first, file).str() + ": unknown key '" + key + "'" + suggestion(key));
+    }
+  }
+}
+
+enum class FileKind { Study, Run, Bed };
+
+struct Document {
+  std::string file;
+  Flat flat;
+  std::map<std::string, Entry> meta;  // study, description, run_id, bed_id, ...
+  std::vector<std::pair<std::string, std::vector<Entry>>> matrix;
+  Location matrixLoc;
+};
+
+YAML::Node loadYaml(const std::string& path) {
+  if (!fs::exists(path)) throw StudyError(path + ": file not found");
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw StudyError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+  }
+}
+
+void readDocument(const std::string& path, FileKind kind, Document& doc, Problems& pr, int depth) {
+  if (depth > 8) throw StudyError(path + ": 'extends' nests deeper than 8 files (a cycle?)");
+  YAML::Node root = loadYaml(path);
+  if (!root.IsMap()) throw StudyError(path + ":1: a study file must be a mapping of sections");
+  doc.file = path;
+  // `extends: other.yaml` (study files only): the other file's values, overridden here.
+  if (kind == FileKind::Study && root["extends"]) {
+    YAML::Node e = root["extends"];
+    fs::path parent = fs::path(path).parent_path() / e.as<std::string>("");
+    if (!e.IsScalar() || !fs::exists(parent)) {
+      pr.add(locOf(e, path).str() + ": key 'extends' = " + nodeText(e) + ": file not found (" +
+             parent.string() + ")");
+    } else {
+      readDocument(parent.string(), kind, doc, pr, depth + 1);
+      doc.file = path;
+    }
+  }
+  static const std::set<std::string> sections = {"drum", "beads", "material", "contact",
+                                                 "integration", "fill", "run", "analysis"};
+  std::set<std::string> metaKeys;
+  if (kind == FileKind::Study) metaKeys = {"study", "description", "extends", "matrix"};
+  else metaKeys = {"study", "label", "run_id", "bed_id", "engine_version"};
+  for (auto it = root.begin(); it != root.end(); ++it) {
+    const std::string name = it->first.Scalar();
+    const YAML::Node v = it->second;
+    if (sections.count(name)) {
+      if (v.IsMap()) flattenSection(v, name, path, doc.flat, pr);
+      else if (!v.IsNull())
+        pr.add(locOf(v, path).str() + ": key '" + name + "' = " + nodeText(v) + ": expected a mapping of keys");
+    } else if (name == "matrix" && metaKeys.count(name)) {
+      doc.matrix.clear();  // a child's matrix replaces its parent's
+      doc.matrixLoc = locOf(it->first, path);
+      if (!v.IsMap()) {
+        pr.add(locOf(v, path).str() + ": key 'matrix' = " + nodeText(v) +
+               ": expected a mapping of key: [values]");
+        continue;
+      }
+      for (auto m = v.begin(); m != v.end(); ++m) {
+        const std::string key = m->first.Scalar();
+        const Location kl = locOf(m->first, path);
+        if (!findKey(key)) {
+          pr.add(kl.str() + ": matrix key '" + key + "': unknown key" + suggestion(key));
+          continue;
+        }
+        if (!m->second.IsSequence() || m->second.size() == 0) {
+          pr.add(locOf(m->second, path).str() + ": matrix key '" + key + "' = " + nodeText(m->second) +
+                 ": expected a non-empty list of values, e.g. [1, 2]");
+          continue;
+        }
+        std::vector<Entry> values;
+        for (const auto& x : m->second) values.push_back(Entry{x, locOf(x, path)});
+        doc.matrix.emplace_back(key, std::move(values));
+      }
+    } else if (metaKeys.count(name)) {
+      if (!v.IsScalar()) pr.add(locOf(v, path).str() + ": key '" + name + "' = " + nodeText(v) + ": expected text");
+      else doc.meta[name] = Entry{v, locOf(v, path)};
+    } else {
+      std::string allowed;
+      for (const auto& s : sections) allowed += " " + s;
+      for (const auto& s : metaKeys) allowed += " " + s;
+      pr.add(locOf(it->first, path).str() + ": unknown key '" + name + "'; top-level keys:" + allowed);
+    }
+  }
+}
+
+void initDefaults(RunSpec& r) {
+  for (const auto& d : schema())
+    if (d.scope == Scope::Analysis) r.analysis[d.key.substr(9)] = d.fallback;
+}
+
+// The key whose value the engine complains about, from ParameterError::field().
+const KeyDef* keyForEngineField(const std::string& field) {
+  for (const auto& d : schema())
+    if (!d.engineField.empty() && d.engineField == field) return &d;
+  auto last = [](const std::string& s) { return s.substr(s.rfind('.') == std::string::npos ? 0 : s.rfind('.') + 1); };
+  const KeyDef* found = nullptr;
+  for (const auto& d : schema())
+    if (!d.engineField.empty() && (field.size() >= d.engineField.size() &&
+                                   field.compare(field.size() - d.engineField.size(), d.engineField.size(), d.engineField) == 0)) {
+      found = &d;
+    }
+  if (found) return found;
+  int n = 0;
+  for (const auto& d : schema())
+    if (!d.engineField.empty() && last(d.engineField) == last(field)) found = &d, ++n;
+  return n == 1 ? found : nullptr;
+}
+
+std::string sanitize(const std::string& s) {
+  std::string o;
+  for (char c : s) o += (std::isalnum(static_cast<unsigned char>(c)) || c == '.') ? c : '_';
+  return o;
+}
+
+std::string lastComponent(const std::string& key) { return key.substr(key.rfind('.') + 1); }
+
+std::string body(const RunSpec& r, bool includeRunScope, bool analysisOnly) {
+  std::ostringstream out;
+  std::vector<std::string> open;  // currently open section path
+  for (const auto& d : schema()) {
+    bool want = analysisOnly ? d.scope == Scope::Analysis
+                             : (d.scope == Scope::Bed || (includeRunScope && d.scope == Scope::Run));
+    if (!want) continue;
+    if (d.key == "drum.froude_reference_radius_m" && r.froudeReferenceRadius_m <= 0) continue;
+    std::vector<std::string> parts;
+    std::stringstream ss(d.key);
+    for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
+    std::size_t common = 0;
+    while (common < open.size() && common + 1 < parts.size() && open[common] == parts[common]) ++common;
+    open.resize(common);
+    for (std::size_t i = common; i + 1 < parts.size(); ++i) {
+      out << std::string(2 * i, ' ') << parts[i] << ":\n";
+      open.push_back(parts[i]);
+    }
+    out << std::string(2 * (parts.size() - 1), ' ') << parts.back() << ": " << d.get(r) << "\n";
+  }
+  return out.str();
+}
+
+std::string runHash(const RunSpec& r) { return hexHash("engine " + engineVersion() + "\n" + body(r, true, false)); }
+std::string bedHash(const RunSpec& r) { return hexHash("engine " + engineVersion() + "\n" + body(r, false, false)); }
+
+// Values -> RunSpec, cross-checks and the engine's own validation; problems name file:line.
+RunSpec resolve(const std::map<std::string, Parsed>& values, FileKind kind, const std::string& file,
+                Problems& pr) {
+  RunSpec r;
+  initDefaults(r);
+  r.sourceFile = file;
+  for (const auto& d : schema()) {
+    auto it = values.find(d.key);
+    if (it == values.end()) continue;
+    d.set(r, it->second.value);
+    r.where[d.key] = it->second.loc;
+  }
+  auto at = [&](const std::string& key) {
+    auto it = r.where.find(key);
+    return it == r.where.end() ? Location{file, 0} : it->second;
+  };
+  auto has = [&](const std::string& key) { return values.count(key) > 0; };
+  auto written = [&](const std::string& key) { return values.at(key).written; };
+  // kt follows kn unless written (kt = kt_over_kn * kn, 2/7 by default).
+  if (has("contact.kn_Npm") && !has("contact.kt_Npm"))
+    r.sim.contact.kt_Npm = r.sim.contact.ktOverKn * r.sim.contact.kn_Npm;
+  for (const char* s : {"big", "small"}) {
+    const SpeciesParams& sp = std::string(s) == "big" ? r.sim.big : r.sim.small;
+    if (sp.dMin_m > sp.dMax_m) {
+      std::string k = std::string("beads.") + s + ".d_min_m";
+      pr.add(at(k).str() + ": key '" + k + "' = " + formatNumber(sp.dMin_m) + ": allowed range (0, beads." + s +
+             ".d_max_m = " + formatNumber(sp.dMax_m) + "]");
+    }
+  }
+  if (kind != FileKind::Bed) {
+    // Speed: rpm, or paper_rpm (Froude-scaled when a reference radius is given).
+    if (has("drum.froude_reference_radius_m") && !has("drum.paper_rpm"))
+      pr.add(at("drum.froude_reference_radius_m").str() +
+             ": key 'drum.froude_reference_radius_m' needs drum.paper_rpm (the speeds it scales)");
+    if (has("drum.paper_rpm")) {
+      double scale = r.froudeReferenceRadius_m > 0 ? std::sqrt(r.froudeReferenceRadius_m / r.sim.drum.radius_m) : 1.0;
+      double rpm = r.paperRpm * scale;
+      if (has("drum.rpm") && std::abs(r.sim.drum.rpm - rpm) > 1e-12 * rpm) {
+        pr.add(at("drum.rpm").str() + ": key 'drum.rpm' = " + written("drum.rpm") + ": conflicts with drum.paper_rpm = " +
+               written("drum.paper_rpm") + " (which gives rpm " + formatNumber(rpm) + "); set only one");
+      }
+      r.sim.drum.rpm = rpm;
+    } else if (has("drum.rpm")) {
+      r.paperRpm = r.sim.drum.rpm;
+    } else {
+      pr.add(file + ": no drum speed: set drum.rpm or drum.paper_rpm (in the base or the matrix)");
+    }
+    if (r.sim.drum.rpm > 1000)
+      pr.add(at("drum.paper_rpm").str() + ": key 'drum.paper_rpm' = " + written("drum.paper_rpm") +
+             ": gives rpm " + formatNumber(r.sim.drum.rpm) + ", allowed range (0, 1000]");
+  } else {
+    r.sim.drum.rpm = 0.0;
+  }
+  // The engine's own checks (time step vs collision periods, ...), mapped back to the YAML.
+  auto engineCheck = [&](auto&& fn) {
+    try {
+      fn();
+    } catch (const ParameterError& e) {
+      const KeyDef* d = keyForEngineField(e.field());
+      if (d) {
+        std::string shown = values.count(d->key) ? values.at(d->key).written : d->get(r);
+        pr.add(at(d->key).str() + ": key '" + d->key + "' = " + shown + ": " + e.what());
+      } else {
+        pr.add(file + ": " + e.what());
+      }
+    }
+  };
+  SimParams check = r.sim;
+  if (kind == FileKind::Bed) check.drum.rpm = 0.0;
+  engineCheck([&] { check.validate(); });
+  engineCheck([&] { r.fill.validate(); });
+  return r;
+}
+
+void parseAll(const Flat& flat, std::map<std::string, Parsed>& out, Problems& pr) {
+  for (const auto& [key, e] : flat) {
+    Parsed p;
+    if (parseValue(*findKey(key), e.node, e.loc, p, pr)) out[key] = p;
+  }
+}
+
+void assignIds(RunSpec& r, const std::string& prefix, const std::string& bedPrefix) {
+  r.id = (prefix.empty() ? std::string("run") : prefix) + "-" + runHash(r);
+  r.bedId = (bedPrefix.empty() ? std::string("bed") : bedPrefix) + "-" + bedHash(r);
+}
+
+}  // namespace
+
+double RunSpec::analysisNumber(const std::string& key) const {
+  auto it = analysis.find(key);
+  double v = 0;
+  if (it == analysis.end() || !parseDouble(it->second, v))
+    throw StudyError("analysis setting '" + key + "' is missing or not a number");
+  return v;
+}
+
+std::string RunSpec::analysisText(const std::string& key) const {
+  auto it = analysis.find(key);
+  if (it == analysis.end()) throw StudyError("analysis setting '" + key + "' is missing");
+  return it->second;
+}
+
+double RunSpec::froudeNumber() const {
+  const double omega = sim.drum.rpm * 2.0 * std::numbers::pi / 60.0;
+  return sim.drum.radius_m * omega * omega / sim.integration.gravity_mps2;
+}
+
+std::vector<const RunSpec*> StudySpec::beds() const {
+  std::vector<const RunSpec*> out;
+  std::set<std::string> seen;
+  for (const auto& r : runs)
+    if (seen.insert(r.bedId).second) out.push_back(&r);
+  return out;
+}
+
+StudySpec loadStudy(const std::string& path) {
+  Problems pr;
+  Document doc;
+  readDocument(path, FileKind::Study, doc, pr, 0);
+  StudySpec study;
+  study.sourceFile = path;
+  study.name = doc.meta.count("study") ? doc.meta["study"].node.Scalar() : fs::path(path).stem().string();
+  if (doc.meta.count("description")) study.description = doc.meta["description"].node.Scalar();
+  for (char c : study.name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
+      pr.add(doc.meta["study"].loc.str() + ": key 'study' = " + study.name +
+             ": allowed characters: letters, digits, '_', '-', '.' (it names a folder)");
+
+  std::map<std::string, Parsed> base;
+  parseAll(doc.flat, base, pr);
+  std::vector<std::pair<std::string, std::vector<Parsed>>> matrix;
+  for (const auto& [key, entries] : doc.matrix) {
+    study.matrixKeys.push_back(key);
+    if (doc.flat.count(key))
+      pr.add(entries.front().loc.str() + ": matrix key '" + key + "' is also set in the base (" +
+             doc.flat.at(key).loc.str() + "); set it in one place");
+    std::vector<Parsed> vals;
+    std::set<std::string> seen;
+    for (const auto& e : entries) {
+      Parsed p;
+      if (!parseValue(*findKey(key), e.node, e.loc, p, pr)) continue;
+      if (!seen.insert(p.value.text).second)
+        pr.add(e.loc.str() + ": matrix key '" + key + "' = " + p.written + ": listed twice");
+      vals.push_back(p);
+    }
+    matrix.emplace_back(key, std::move(vals));
+  }
+  pr.throwIfAny();
+
+  // Cartesian product, the first matrix key varying slowest.
+  std::vector<std::size_t> idx(matrix.size(), 0);
+  std::set<std::string> ids;
+  for (bool more = true; more;) {
+    std::map<std::string, Parsed> values = base;
+    std::vector<std::pair<std::string, std::string>> point;
+    std::string prefix, bedPrefix, label;
+    for (std::size_t k = 0; k < matrix.size(); ++k) {
+      const Parsed& p = matrix[k].second[idx[k]];
+      values[matrix[k].first] = p;
+      point.emplace_back(matrix[k].first, p.written);
+      std::string tag = sanitize(lastComponent(matrix[k].first) + p.written);
+      prefix += (prefix.empty() ? "" : "-") + tag;
+      if (p.def->scope == Scope::Bed) bedPrefix += (bedPrefix.empty() ? "" : "-") + tag;
+      label += (label.empty() ? "" : " ") + lastComponent(matrix[k].first) + "=" + p.written;
+    }
+    RunSpec r = resolve(values, FileKind::Study, path, pr);
+    r.study = study.name;
+    r.matrixPoint = point;
+    r.label = label.empty() ? "base" : label;
+    assignIds(r, prefix, bedPrefix);
+    if (!ids.insert(r.id).second)
+      pr.add(doc.matrixLoc.str() + ": matrix gives the same run twice (" + r.label + ")");
+    study.runs.push_back(std::move(r));
+    more = false;
+    for (std::size_t k = matrix.size(); k-- > 0;) {
+      if (++idx[k] < matrix[k].second.size()) {
+        more = true;
+        break;
+      }
+      idx[k] = 0;
+    }
+  }
+  pr.throwIfAny();
+  return study;
+}
+
+std::string canonicalRunText(const RunSpec& r) {
+  std::ostringstream out;
+  out << "# drumseg run parameters, resolved by `drumseg plan` from " << r.sourceFile << ".\n"
+      << "# Do not edit: `drumseg run` refuses a file that no longer matches its run_id.\n"
+      << "study: " << r.study << "\n"
+      << "label: \"" << r.label << "\"\n"
+      << "run_id: " << r.id << "\n"
+      << "bed_id: " << r.bedId << "\n"
+      << "engine_version: " << engineVersion() << "\n"
+      << body(r, true, false);
+  return out.str();
+}
+
+std::string canonicalBedText(const RunSpec& r) {
+  std::ostringstream out;
+  out << "# drumseg bed parameters, resolved by `drumseg plan` from " << r.sourceFile << ".\n"
+      << "# Do not edit: `drumseg bed` refuses a file that no longer matches its bed_id.\n"
+      << "study: " << r.study << "\n"
+      << "bed_id: " << r.bedId << "\n"
+      << "engine_version: " << engineVersion() << "\n"
+      << body(r, false, false);
+  return out.str();
+}
+
+std::string canonicalAnalysisText(const RunSpec& r) {
+  return "# drumseg analysis settings of run " + r.id + " (written by `drumseg plan`)\n" +
+         body(r, false, true);
+}
+
+namespace {
+RunSpec loadResolvedFile(const std::string& path, FileKind kind) {
+  Problems pr;
+  Document doc;
+  readDocument(path, kind, doc, pr, 0);
+  std::map<std::string, Parsed> values;
+  parseAll(doc.flat, values, pr);
+  pr.throwIfAny();
+  RunSpec r = resolve(values, kind, path, pr);
+  pr.throwIfAny();
+  const char* idKey = kind == FileKind::Bed ? "bed_id" : "run_id";
+  if (!doc.meta.count(idKey)) throw StudyError(path + ": no " + idKey + " (not a file written by `drumseg plan`)");
+  const std::string given = doc.meta[idKey].node.Scalar();
+  const std::string prefix = given.substr(0, given.rfind('-') == std::string::npos ? 0 : given.rfind('-'));
+  if (doc.meta.count("study")) r.study = doc.meta["study"].node.Scalar();
+  if (doc.meta.count("label")) r.label = doc.meta["label"].node.Scalar();
+  std::string bedGiven = doc.meta.count("bed_id") ? doc.meta["bed_id"].node.Scalar() : "";
+  std::string bedPrefix = bedGiven.substr(0, bedGiven.rfind('-') == std::string::npos ? 0 : bedGiven.rfind('-'));
+  assignIds(r, prefix, bedPrefix);
+  const std::string expect = kind == FileKind::Bed ? r.bedId : r.id;
+  if (expect != given)
+    throw StudyError(doc.meta[idKey].loc.str() + ": " + idKey + " '" + given + "' does not match the parameters (" +
+                     expect + ", engine " + engineVersion() + "): the file was edited or written by another "
+                     "drumseg version; run `drumseg plan` again");
+  if (kind == FileKind::Run && bedGiven != r.bedId)
+    throw StudyError(doc.meta["bed_id"].loc.str() + ": bed_id '" + bedGiven + "' does not match the parameters (" +
+                     r.bedId + "); run `drumseg plan` again");
+  // analysis.yaml beside a params.yaml, when there is one.
+  if (kind == FileKind::Run) r.analysis = loadAnalysisSettings(path);
+  return r;
+}
+}  // namespace
+
+RunSpec loadRunFile(const std::string& paramsPath) { return loadResolvedFile(paramsPath, FileKind::Run); }
+RunSpec loadBedFile(const std::string& bedYamlPath) { return loadResolvedFile(bedYamlPath, FileKind::Bed); }
+
+std::map<std::string, std::string> loadAnalysisSettings(const std::string& runFileOrDir) {
+  RunSpec defaults;
+  initDefaults(defaults);
+  fs::path p(runFileOrDir);
+  fs::path file = fs::is_directory(p) ? p / "analysis.yaml" : p.parent_path() / "analysis.yaml";
+  if (!fs::exists(file)) return defaults.analysis;
+  Problems pr;
+  YAML::Node root = loadYaml(file.string());
+  Flat flat;
+  if (root.IsMap())
+    for (auto it = root.begin(); it != root.end(); ++it) {
+      if (it->first.Scalar() != "analysis") {
+        pr.add(locOf(it->first, file.string()).str() + ": unknown key '" + it->first.Scalar() + "'");
+        continue;
+      }
+      if (it->second.IsMap()) flattenSection(it->second, "analysis", file.string(), flat, pr);
+    }
+  std::map<std::string, Parsed> values;
+  parseAll(flat, values, pr);
+  pr.throwIfAny();
+  for (const auto& [key, p] : values) defaults.analysis[key.substr(9)] = p.value.text;
+  return defaults.analysis;
+}
+
+std::vector<KeyInfo> knownKeys() {
+  std::vector<KeyInfo> out;
+  const char* names[] = {"number", "integer", "unsigned integer", "text"};
+  for (const auto& d : schema())
+    out.push_back({d.key, names[static_cast<int>(d.type)], rangeText(d), d.fallback, d.doc});
+  return out;
+}
+
+}  // namespace drumseg::study

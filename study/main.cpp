@@ -1,0 +1,134 @@
+// The drumseg command: `drumseg <command> [args]`. Each command is one row of kCommands.
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "engine/params.h"
+#include "study/config.h"
+#include "study/plan.h"
+#include "study/runner.h"
+
+namespace {
+
+using namespace drumseg::study;
+using Args = std::vector<std::string>;
+
+struct Command {
+  const char* name;
+  const char* usage;
+  const char* help;
+  int (*run)(const Args& args);
+};
+
+// Returns the value after `flag` and removes both; `fallback` if absent.
+std::string takeOption(Args& a, const std::string& flag, const std::string& fallback) {
+  for (std::size_t i = 0; i + 1 < a.size(); ++i)
+    if (a[i] == flag) {
+      std::string v = a[i + 1];
+      a.erase(a.begin() + static_cast<std::ptrdiff_t>(i), a.begin() + static_cast<std::ptrdiff_t>(i) + 2);
+      return v;
+    }
+  return fallback;
+}
+
+bool takeFlag(Args& a, const std::string& flag) {
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i] == flag) {
+      a.erase(a.begin() + static_cast<std::ptrdiff_t>(i));
+      return true;
+    }
+  return false;
+}
+
+std::string defaultOut(const std::string& study) { return "out/" + std::filesystem::path(study).stem().string(); }
+
+int usageError(const char* usage) {
+  std::cerr << "usage: drumseg " << usage << "\n";
+  return 2;
+}
+
+int cmdPlan(const Args& in) {
+  Args a = in;
+  PlanOptions opt;
+  std::string out = takeOption(a, "--out", "");
+  opt.drumsegPath = takeOption(a, "--drumseg", "");
+  if (takeFlag(a, "--calibrate")) opt.calibrate = 1;
+  if (takeFlag(a, "--no-calibrate")) opt.calibrate = 0;
+  if (a.size() != 1) return usageError("plan STUDY.yaml [--out DIR] [--calibrate|--no-calibrate]");
+  planStudy(a[0], out.empty() ? defaultOut(a[0]) : out, opt, std::cout);
+  return 0;
+}
+
+int cmdBed(const Args& a) {
+  if (a.size() != 1) return usageError("bed DIR/beds/<bedId>.yaml");
+  makeBed(a[0], std::cout);
+  return 0;
+}
+
+int cmdRun(const Args& in) {
+  Args a = in;
+  RunOptions opt;
+  if (takeFlag(a, "--no-progress-bar")) opt.progressBar = 0;
+  if (a.size() != 1) return usageError("run DIR/runs/<id>/params.yaml [--no-progress-bar]");
+  return executeRun(a[0], opt, std::cout) == RunOutcome::Done ? 0 : 1;
+}
+
+int cmdStatus(const Args& in) {
+  Args a = in;
+  std::string out = takeOption(a, "--out", "");
+  if (a.size() != 1) return usageError("status STUDY.yaml [--out DIR]");
+  StudySpec st = loadStudy(a[0]);
+  std::cout << formatStatusTable(studyStatus(st, out.empty() ? defaultOut(a[0]) : out));
+  return 0;
+}
+
+int cmdKeys(const Args&) {
+  for (const auto& k : knownKeys())
+    std::cout << k.key << "  (" << k.type << ", " << k.range << ", default " << k.fallback << ")\n    " << k.doc << "\n";
+  return 0;
+}
+
+const Command kCommands[] = {
+    {"plan", "plan STUDY.yaml [--out DIR] [--calibrate|--no-calibrate]",
+     "validate a study, write its run specs and DIR/study.mk, print the estimated cost", cmdPlan},
+    {"bed", "bed DIR/beds/<bedId>.yaml", "fill and settle one bed (called by study.mk)", cmdBed},
+    {"run", "run DIR/runs/<id>/params.yaml", "run or resume one run (called by study.mk)", cmdRun},
+    {"status", "status STUDY.yaml [--out DIR]", "table of runs: pending, running (%, ETA), done, failed", cmdStatus},
+    {"keys", "keys", "every study-file key with its type, range and default", cmdKeys},
+};
+
+void printHelp() {
+  std::cout << "drumseg " << engineVersion()
+            << ": DEM study of radial segregation in a quasi-2D rotating drum\n\nusage: drumseg <command> [args]\n\n";
+  for (const auto& c : kCommands) std::cout << "  " << c.usage << "\n      " << c.help << "\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
+    printHelp();
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string name = argv[1];
+  Args args(argv + 2, argv + argc);
+  for (const auto& c : kCommands) {
+    if (name != c.name) continue;
+    try {
+      return c.run(args);
+    } catch (const StudyError& e) {
+      std::cerr << e.what() << "\n";
+      return 2;
+    } catch (const drumseg::ParameterError& e) {
+      std::cerr << "drumseg " << name << ": parameter " << e.what() << "\n";
+      return 2;
+    } catch (const std::exception& e) {
+      std::cerr << "drumseg " << name << ": " << e.what() << "\n";
+      return 1;
+    }
+  }
+  std::cerr << "drumseg: unknown command '" << name << "' (drumseg --help lists them)\n";
+  return 2;
+}

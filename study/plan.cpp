@@ -1,0 +1,271 @@
+#include "study/plan.h"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "engine/simulation.h"
+#include "study/progress.h"
+#include "study/runner.h"
+
+namespace drumseg::study {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kAssumedSpeed = 5e6;  // particle-steps/s per core, until measured
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::map<std::string, std::string> readKeyValues(const fs::path& p) {
+  std::map<std::string, std::string> kv;
+  std::ifstream in(p);
+  std::string key, value;
+  while (in >> key && std::getline(in, value)) kv[key] = value.empty() ? value : value.substr(1);
+  return kv;
+}
+
+std::string selfExecutable() {
+  std::error_code ec;
+  fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("drumseg") : p.string();
+}
+
+}  // namespace
+
+double CostEstimate::coreHours() const {
+  return (runParticleSteps + bedParticleSteps) / particleStepsPerCoreSecond / 3600.0;
+}
+
+bool writeIfChanged(const fs::path& path, const std::string& text) {
+  if (fs::exists(path) && slurp(path) == text) return false;
+  fs::create_directories(path.parent_path());
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, path);
+  return true;
+}
+
+double calibrateEngine(const RunSpec& run, const fs::path& bedPath, int steps, std::string& how) {
+  SimParams p = run.sim;
+  p.drum.rpm = 0.0;
+  p.integration.threads = 1;
+  Simulation sim(p);
+  if (fs::exists(bedPath)) {
+    sim.restore(readBedFile(bedPath.string()).state);
+    how = "its settled bed " + bedPath.filename().string();
+  } else {
+    // A cubic lattice of small beads (mean size) in the lower half of the drum, spacing 1.02
+    // diameters: within ~100 steps gravity closes the gaps, then it has bed-like contacts.
+    const double rSmall = 0.25 * (p.small.dMin_m + p.small.dMax_m);
+    const double a = 1.02 * p.small.dMax_m;
+    const double R = p.drum.radius_m - a, halfL = 0.5 * p.drum.length_m - 0.51 * p.small.dMax_m;
+    const auto [nBig, nSmall] = beadCounts(run.sim, run.fill);
+    const long want = std::min<long>(nBig + nSmall, 20000);
+    long placed = 0;
+    for (double y = -R; y < 0 && placed < want; y += a)
+      for (double x = -R; x <= R && placed < want; x += a)
+        for (double z = -halfL; z <= halfL + 1e-12 && placed < want; z += a) {
+          if (x * x + y * y > R * R) continue;
+          sim.addParticle(Eigen::Vector3d(x, y, z), rSmall, Species::Small);
+          ++placed;
+        }
+    how = "a lattice of " + std::to_string(placed) + " small beads settling under gravity (no settled bed yet)";
+    sim.step(100);
+  }
+  sim.setRpm(run.sim.drum.rpm);
+  sim.step(20);  // neighbour lists built outside the timing
+  const auto t0 = std::chrono::steady_clock::now();
+  Health h = sim.step(steps);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!h.ok()) throw std::runtime_error("engine calibration failed: " + h.message);
+  how = std::to_string(steps) + " steps of " + std::to_string(sim.particleCount()) + " beads on 1 thread, " + how;
+  return static_cast<double>(sim.particleCount()) * steps / wall;
+}
+
+PlanResult planStudy(const std::string& studyPath, const fs::path& outDirIn, const PlanOptions& options,
+                     std::ostream& console) {
+  PlanResult res;
+  res.study = loadStudy(studyPath);  // throws before anything is written
+  const StudySpec& st = res.study;
+  fs::create_directories(outDirIn);
+  const fs::path outDir = fs::absolute(outDirIn).lexically_normal();
+  res.outDir = outDir;
+  auto note = [&](const fs::path& p, const std::string& text) {
+    if (writeIfChanged(p, text)) res.written.push_back(p.string());
+  };
+  for (const RunSpec* bed : st.beds()) note(outDir / "beds" / (bed->bedId + ".yaml"), canonicalBedText(*bed));
+  std::ostringstream csv;
+  csv << "run_id,bed_id,label,rpm,paper_rpm,volume_ratio,froude,particles,frames,steps\n";
+  for (const RunSpec& r : st.runs) {
+    const fs::path dir = runDirectory(outDir, r.id);
+    note(dir / "params.yaml", canonicalRunText(r));
+    note(dir / "analysis.yaml", canonicalAnalysisText(r));
+    const auto [nBig, nSmall] = beadCounts(r.sim, r.fill);
+    const FrameSchedule s = frameSchedule(r);
+    csv << r.id << "," << r.bedId << ",\"" << r.label << "\"," << formatNumber(r.sim.drum.rpm) << ","
+        << formatNumber(r.paperRpm) << "," << formatNumber(r.fill.volumeRatio) << "," << formatNumber(r.froudeNumber())
+        << "," << nBig + nSmall << "," << s.frames << "," << s.totalSteps() << "\n";
+    res.cost.runParticleSteps += static_cast<double>(nBig + nSmall) * static_cast<double>(s.totalSteps());
+  }
+  for (const RunSpec* bed : st.beds()) {
+    const auto [nBig, nSmall] = beadCounts(bed->sim, bed->fill);
+    res.cost.bedParticleSteps += static_cast<double>(nBig + nSmall) * 2.0 * bed->fill.maxSettleTime_s / bed->sim.integration.dt_s;
+  }
+  note(outDir / "runs.csv", csv.str());
+
+  // study.mk
+  const std::string drumseg = options.drumsegPath.empty() ? selfExecutable() : options.drumsegPath;
+  const std::string studyAbs = fs::absolute(studyPath).lexically_normal().string();
+  std::ostringstream mk;
+  mk << "# Generated by `drumseg plan " << studyPath << "`: one target per bed, run, analysis and the figure set.\n"
+     << "# Do not edit; change the study file and plan again (unchanged runs keep their files).\n"
+     << "#   make -f study.mk [-jN] all | beds | runs | analysis | figures | run-<id> | bed-<bedId>\n"
+     << "# `all` goes on past failed runs (make -k) and ends with the status table, exit != 0 if any failed.\n\n"
+     << "DRUMSEG ?= " << drumseg << "\n"
+     << "SELF := $(lastword $(MAKEFILE_LIST))\n"
+     << "D := " << outDir.string() << "\n"
+     << "STUDY_FILE := " << studyAbs << "\n\n"
+     << ".PHONY: all outputs beds runs analysis figures\n"
+     << "all:\n"
+     << "\t@$(MAKE) --no-print-directory -k -f $(SELF) outputs; rc=$$?; \\\n"
+     << "\t$(DRUMSEG) status $(STUDY_FILE) --out $(D); \\\n"
+     << "\tif [ $$rc -ne 0 ]; then echo \"drumseg: some targets failed (see the table above and each log.txt)\" >&2; fi; \\\n"
+     << "\texit $$rc\n\n"
+     << "outputs: figures\n\n";
+  std::string bedTargets, runTargets, analysisTargets;
+  for (const RunSpec* bed : st.beds()) bedTargets += " $(D)/beds/" + bed->bedId + ".bed";
+  for (const RunSpec& r : st.runs) {
+    runTargets += " $(D)/runs/" + r.id + "/run.h5";
+    analysisTargets += " $(D)/runs/" + r.id + "/analysis.h5";
+  }
+  mk << "beds:" << bedTargets << "\nruns:" << runTargets << "\nanalysis:" << analysisTargets << "\n"
+     << "figures: $(D)/figures/.done\n\n";
+  for (const RunSpec* bed : st.beds()) {
+    const std::string b = "$(D)/beds/" + bed->bedId;
+    mk << ".PHONY: bed-" << bed->bedId << "\nbed-" << bed->bedId << ": " << b << ".bed\n"
+       << b << ".bed: " << b << ".yaml\n\t$(DRUMSEG) bed $<\n\n";
+  }
+  for (const RunSpec& r : st.runs) {
+    const std::string d = "$(D)/runs/" + r.id;
+    mk << "# " << r.label << "\n.PHONY: run-" << r.id << "\nrun-" << r.id << ": " << d << "/run.h5\n"
+       << d << "/run.h5: " << d << "/params.yaml $(D)/beds/" << r.bedId << ".bed\n\t$(DRUMSEG) run $<\n"
+       << d << "/analysis.h5: " << d << "/run.h5 " << d << "/analysis.yaml\n\t$(DRUMSEG) analyze $<\n\n";
+  }
+  mk << "$(D)/figures/.done:" << analysisTargets << "\n\t$(DRUMSEG) figures $(STUDY_FILE) --out $(D)\n"
+     << "\t@mkdir -p $(@D) && touch $@\n";
+  note(outDir / "study.mk", mk.str());
+
+  // Cost estimate from a measured (or stored, or assumed) engine speed.
+  const fs::path speedFile = outDir / "engine_speed.txt";
+  auto stored = readKeyValues(speedFile);
+  const bool haveStored = stored.count("particle_steps_per_s_per_core") && stored["engine_version"] == engineVersion();
+  if (options.calibrate == 1 || (options.calibrate == -1 && !haveStored)) {
+    std::string how;
+    const RunSpec& first = st.runs.front();
+    const double speed = calibrateEngine(first, bedFilePath(outDir, first.bedId), options.calibrationSteps, how);
+    res.cost.particleStepsPerCoreSecond = speed;
+    res.cost.speedSource = "measured now (" + how + ")";
+    std::ostringstream s;
+    s << "particle_steps_per_s_per_core " << speed << "\nengine_version " << engineVersion() << "\nmeasured "
+      << utcNow() << "\nhow " << how << "\n";
+    writeIfChanged(speedFile, s.str());
+  } else if (haveStored) {
+    res.cost.particleStepsPerCoreSecond = std::stod(stored["particle_steps_per_s_per_core"]);
+    res.cost.speedSource = "stored measurement of " + stored["measured"] + " (" + stored["how"] + "; --calibrate to redo)";
+  } else {
+    res.cost.particleStepsPerCoreSecond = kAssumedSpeed;
+    res.cost.speedSource = "assumed, not measured (--calibrate measures it)";
+  }
+
+  const auto& c = res.cost;
+  std::ostringstream o;
+  o << "drumseg plan: study '" << st.name << "': " << st.runs.size() << " runs on " << st.beds().size() << " beds -> "
+    << outDir.string() << "/study.mk (" << res.written.size() << " files written or changed)\n";
+  o << std::setprecision(3) << "  cost: " << c.runParticleSteps << " particle-steps in runs + up to " << c.bedParticleSteps
+    << " settling the beds\n  engine speed " << c.particleStepsPerCoreSecond << " particle-steps/s per core, "
+    << c.speedSource << "\n  estimate: " << c.coreHours() << " core-hours (" << formatDuration(c.coreHours() * 3600 / 2)
+    << " wall on 2 cores with make -j2)\n";
+  console << o.str();
+  return res;
+}
+
+std::vector<RunState> studyStatus(const StudySpec& study, const fs::path& outDir) {
+  std::vector<RunState> out;
+  for (const RunSpec& r : study.runs) {
+    RunState s;
+    s.id = r.id;
+    s.label = r.label;
+    const fs::path dir = runDirectory(outDir, r.id);
+    auto kv = readKeyValues(dir / "status");
+    if (fs::exists(dir / "run.h5")) {
+      s.state = "done";
+      s.fraction = 1;
+    } else if (fs::exists(dir / "failed")) {
+      s.state = "failed";
+      std::string why = slurp(dir / "failed");
+      while (!why.empty() && why.back() == '\n') why.pop_back();
+      s.detail = why;
+    } else if (kv.count("state") && kv["state"] == "running") {
+      s.fraction = std::stod(kv["fraction"]);
+      s.eta_s = std::stod(kv["eta_s"]);
+      const pid_t pid = static_cast<pid_t>(std::stol(kv["pid"]));
+      const bool alive = ::kill(pid, 0) == 0 || errno == EPERM;
+      const double age = static_cast<double>(std::time(nullptr) - std::stol(kv["updated"]));
+      if (alive && age < 600) {
+        s.state = "running";
+      } else {
+        s.state = "stopped";
+        s.detail = fs::exists(dir / "checkpoint.bin") ? "resumes from its last checkpoint" : "restarts from the bed";
+      }
+    } else {
+      s.state = "pending";
+      if (!fs::exists(bedFilePath(outDir, r.bedId))) s.detail = "bed " + r.bedId + " not settled yet";
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::string formatStatusTable(const std::vector<RunState>& states) {
+  std::size_t wId = 6, wLabel = 5;
+  for (const auto& s : states) wId = std::max(wId, s.id.size()), wLabel = std::max(wLabel, s.label.size());
+  std::ostringstream o;
+  o << std::left << std::setw(static_cast<int>(wId)) << "run" << "  " << std::setw(static_cast<int>(wLabel)) << "label"
+    << "  state\n";
+  std::map<std::string, int> count;
+  for (const auto& s : states) {
+    ++count[s.state];
+    o << std::setw(static_cast<int>(wId)) << s.id << "  " << std::setw(static_cast<int>(wLabel)) << s.label << "  ";
+    char pct[32];
+    std::snprintf(pct, sizeof pct, "%.0f%%", 100 * s.fraction);
+    if (s.state == "running") o << "running " << pct << ", ETA " << formatDuration(s.eta_s);
+    else if (s.state == "stopped") o << "stopped at " << pct << " (" << s.detail << ")";
+    else if (s.state == "failed") o << "FAILED: " << s.detail;
+    else o << s.state << (s.detail.empty() ? "" : " (" + s.detail + ")");
+    o << "\n";
+  }
+  o << states.size() << " runs:";
+  for (const auto& [k, v] : count) o << " " << v << " " << k;
+  o << "\n";
+  return o.str();
+}
+
+}  // namespace drumseg::study

@@ -1,0 +1,66 @@
+// `drumseg plan` and `drumseg status`: a study file -> run specs + a make fragment, and the
+// table of where every run stands.
+//
+// DIR/study.mk has one target per bed, run, analysis and the figure set:
+//   beds, runs, analysis, figures, all (= figures, continuing past failed runs with make -k,
+//   then the status table, exit != 0 if anything failed); run-<id> and bed-<bedId> each.
+// Runs depend on their bed and params.yaml; analyses on run.h5 and analysis.yaml. Files are
+// rewritten only when their content changes, so editing one value reruns only what depends
+// on it. DIR/runs.csv lists every run with its labels (id, rpm, paper_rpm, volume ratio, Fr).
+#pragma once
+
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "study/config.h"
+
+namespace drumseg::study {
+
+struct PlanOptions {
+  std::string drumsegPath;  // the command study.mk calls (absolute); default: this executable
+  // Engine speed for the estimate: 1 = measure now (a few hundred steps), 0 = use the stored
+  // measurement DIR/engine_speed.txt or, without one, an assumed 5e6 particle-steps/s per core;
+  // -1 = measure only if nothing is stored.
+  int calibrate = -1;
+  int calibrationSteps = 300;
+};
+
+struct CostEstimate {
+  double runParticleSteps = 0;  // all runs
+  double bedParticleSteps = 0;  // all beds, upper bound (two settling phases of max_settle_time_s)
+  double particleStepsPerCoreSecond = 0;
+  std::string speedSource;      // "measured now ...", "stored measurement ...", "assumed ..."
+  double coreHours() const;
+};
+
+struct PlanResult {
+  StudySpec study;
+  std::filesystem::path outDir;
+  std::vector<std::string> written;  // files created or changed
+  CostEstimate cost;
+};
+
+// Validates the whole study first (nothing is written when it has an error: StudyError).
+PlanResult planStudy(const std::string& studyPath, const std::filesystem::path& outDir, const PlanOptions& options,
+                     std::ostream& console);
+
+// Writes `text` to `path` only if the file is missing or differs (keeps make timestamps).
+bool writeIfChanged(const std::filesystem::path& path, const std::string& text);
+
+// Measures the engine on a drum like `run`'s: its settled bed when `bedPath` exists, else a
+// loose lattice of beads (fewer contacts: an upper bound). One thread. particle-steps/s.
+double calibrateEngine(const RunSpec& run, const std::filesystem::path& bedPath, int steps, std::string& how);
+
+struct RunState {
+  std::string id, label;
+  std::string state;   // pending, running, stopped, done, failed
+  double fraction = 0; // of the run's steps, for running / stopped
+  double eta_s = -1;
+  std::string detail;  // the failure reason, or "bed pending", ...
+};
+std::vector<RunState> studyStatus(const StudySpec& study, const std::filesystem::path& outDir);
+std::string formatStatusTable(const std::vector<RunState>& states);
+
+}  // namespace drumseg::study

@@ -1,0 +1,480 @@
+#include "study/runner.h"
+
+#include <fcntl.h>
+#include <omp.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "study/hash.h"
+#include "study/progress.h"
+#include "study/run_file.h"
+
+namespace drumseg::study {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string toHex(std::uint64_t v) {
+  char b[17];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(v));
+  return b;
+}
+
+std::uint64_t fnvBytes(const std::uint8_t* p, std::size_t n) {
+  return fnv1a64(std::string_view(reinterpret_cast<const char*>(p), n));
+}
+
+// Writes `bytes` to path.tmp, fsyncs, renames over path: a reader never sees half a file.
+void atomicWrite(const fs::path& path, const std::string& bytes) {
+  const std::string tmp = path.string() + ".tmp";
+  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (w < 0) {
+      ::close(fd);
+      throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
+    }
+    done += static_cast<std::size_t>(w);
+  }
+  ::fsync(fd);
+  ::close(fd);
+  fs::rename(tmp, path);
+}
+
+std::string readAll(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path.string());
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string hostName() {
+  char h[256] = "";
+  ::gethostname(h, sizeof h - 1);
+  return h;
+}
+
+// Appends to log.txt and echoes to the console.
+class RunLog {
+ public:
+  RunLog(const fs::path& path, std::ostream& console) : out_(path, std::ios::app), console_(console) {}
+  void line(const std::string& s) {
+    const std::string l = utcNow() + "  " + s + "\n";
+    out_ << l << std::flush;
+    console_ << l << std::flush;
+  }
+  std::ostream& file() { return out_; }
+
+ private:
+  std::ofstream out_;
+  std::ostream& console_;
+};
+
+// Frames journal: fixed-size records appended as the run goes.
+struct JournalHeader {
+  std::int64_t step;
+  double time_s, drumAngle_rad, revolutions, kineticEnergy_J, potentialEnergy_J;
+};
+std::size_t recordBytes(std::size_t n) { return sizeof(JournalHeader) + 9 * n * sizeof(float); }
+
+// Checkpoint: engine state + how many frames the journal held then + provenance to carry over.
+struct Checkpoint {
+  std::string runId;
+  std::int64_t frames = 0;     // frames in the journal at the checkpoint
+  std::int64_t bedSteps = 0;   // engine step count of the bed (run steps count from there)
+  std::string startTime, resumed;
+  std::vector<std::uint8_t> state;
+};
+
+void putU64(std::string& s, std::uint64_t v) { s.append(reinterpret_cast<const char*>(&v), 8); }
+void putStr(std::string& s, const std::string& t) {
+  putU64(s, t.size());
+  s += t;
+}
+
+std::string encode(const Checkpoint& c) {
+  std::string s = "DRUMSEGCKPT1";
+  putStr(s, c.runId);
+  putU64(s, static_cast<std::uint64_t>(c.frames));
+  putU64(s, static_cast<std::uint64_t>(c.bedSteps));
+  putStr(s, c.startTime);
+  putStr(s, c.resumed);
+  putStr(s, std::string(c.state.begin(), c.state.end()));
+  putU64(s, fnv1a64(s));
+  return s;
+}
+
+bool decode(const std::string& s, Checkpoint& c) {
+  if (s.size() < 20 || s.compare(0, 12, "DRUMSEGCKPT1") != 0) return false;
+  std::uint64_t sum;
+  std::memcpy(&sum, s.data() + s.size() - 8, 8);
+  if (sum != fnv1a64(std::string_view(s.data(), s.size() - 8))) return false;
+  std::size_t pos = 12;
+  auto u64 = [&](std::uint64_t& v) {
+    if (pos + 8 > s.size() - 8) return false;
+    std::memcpy(&v, s.data() + pos, 8);
+    pos += 8;
+    return true;
+  };
+  auto str = [&](std::string& t) {
+    std::uint64_t n;
+    if (!u64(n) || pos + n > s.size() - 8) return false;
+    t.assign(s.data() + pos, n);
+    pos += n;
+    return true;
+  };
+  std::uint64_t frames, bedSteps;
+  std::string state;
+  if (!str(c.runId) || !u64(frames) || !u64(bedSteps) || !str(c.startTime) || !str(c.resumed) || !str(state))
+    return false;
+  c.frames = static_cast<std::int64_t>(frames);
+  c.bedSteps = static_cast<std::int64_t>(bedSteps);
+  c.state.assign(state.begin(), state.end());
+  return true;
+}
+
+void writeStatus(const fs::path& dir, const std::string& state, std::int64_t frame, std::int64_t frames,
+                 double fraction, double eta_s, double rate, const std::string& message) {
+  std::ostringstream s;
+  s << "state " << state << "\nframe " << frame << "\nframes " << frames << "\nfraction " << fraction << "\neta_s "
+    << eta_s << "\nparticle_steps_per_s " << rate << "\npid " << ::getpid() << "\nupdated "
+    << std::time(nullptr) << "\nmessage " << message << "\n";
+  atomicWrite(dir / "status", s.str());
+}
+
+SimParams bedParams(const RunSpec& r) {
+  SimParams p = r.sim;
+  p.drum.rpm = 0.0;  // beds settle at rest; runs restore them into these params, then setRpm
+  return p;
+}
+
+}  // namespace
+
+std::string utcNow() {
+  std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char b[32];
+  std::strftime(b, sizeof b, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return b;
+}
+
+std::int64_t FrameSchedule::stepOfFrame(std::int64_t k) const {
+  return std::llround(static_cast<double>(k) * stepsPerFrame);
+}
+
+FrameSchedule frameSchedule(const RunSpec& r) {
+  FrameSchedule s;
+  // One revolution takes 60 / rpm seconds.
+  s.stepsPerRevolution = 60.0 / (r.sim.drum.rpm * r.sim.integration.dt_s);
+  s.stepsPerFrame = s.stepsPerRevolution / r.run.framesPerRevolution;
+  s.frames = std::llround(r.run.revolutions * r.run.framesPerRevolution) + 1;
+  s.checkpointEvery = std::max<std::int64_t>(1, std::llround(r.run.checkpointEveryRevolutions * r.run.framesPerRevolution));
+  return s;
+}
+
+void writeBedFile(const std::string& path, const BedFile& bed) {
+  std::ostringstream h;
+  h.precision(17);
+  h << "drumseg-bed 1\nbed_id " << bed.bedId << "\nengine_version " << bed.engineVersion << "\nn_big "
+    << bed.report.nBig << "\nn_small " << bed.report.nSmall << "\nfill_fraction " << bed.report.fillFraction
+    << "\npacking_fraction " << bed.report.packingFraction << "\nsettle_time_s " << bed.report.settleTime_s
+    << "\nfinal_kinetic_energy_J " << bed.report.finalKineticEnergy_J << "\nsteps " << bed.steps
+    << "\nstate_bytes " << bed.state.size() << "\nstate_fnv1a " << toHex(fnvBytes(bed.state.data(), bed.state.size()))
+    << "\nend\n";
+  std::string all = h.str();
+  all.append(reinterpret_cast<const char*>(bed.state.data()), bed.state.size());
+  atomicWrite(path, all);
+}
+
+BedFile readBedFile(const std::string& path) {
+  const std::string all = readAll(path);
+  std::size_t end = all.find("\nend\n");
+  if (all.compare(0, 14, "drumseg-bed 1\n") != 0 || end == std::string::npos)
+    throw std::runtime_error(path + ": not a drumseg bed file");
+  BedFile b;
+  std::istringstream h(all.substr(0, end + 1));
+  std::string key, sumHex;
+  std::size_t bytes = 0;
+  while (h >> key) {
+    if (key == "bed_id") h >> b.bedId;
+    else if (key == "engine_version") h >> b.engineVersion;
+    else if (key == "n_big") h >> b.report.nBig;
+    else if (key == "n_small") h >> b.report.nSmall;
+    else if (key == "fill_fraction") h >> b.report.fillFraction;
+    else if (key == "packing_fraction") h >> b.report.packingFraction;
+    else if (key == "settle_time_s") h >> b.report.settleTime_s;
+    else if (key == "final_kinetic_energy_J") h >> b.report.finalKineticEnergy_J;
+    else if (key == "steps") h >> b.steps;
+    else if (key == "state_bytes") h >> bytes;
+    else if (key == "state_fnv1a") h >> sumHex;
+    else h.ignore(1 << 20, '\n');
+  }
+  const std::size_t start = end + 5;
+  if (all.size() - start != bytes) throw std::runtime_error(path + ": truncated bed file");
+  b.state.assign(all.begin() + static_cast<std::ptrdiff_t>(start), all.end());
+  if (toHex(fnvBytes(b.state.data(), b.state.size())) != sumHex)
+    throw std::runtime_error(path + ": bed file checksum mismatch (corrupt)");
+  return b;
+}
+
+fs::path runDirectory(const fs::path& outDir, const std::string& runId) { return outDir / "runs" / runId; }
+fs::path bedFilePath(const fs::path& outDir, const std::string& bedId) { return outDir / "beds" / (bedId + ".bed"); }
+
+fs::path makeBed(const std::string& bedYamlPath, std::ostream& console) {
+  RunSpec spec = loadBedFile(bedYamlPath);
+  const fs::path bedPath = fs::path(bedYamlPath).replace_extension(".bed");
+  RunLog log(fs::path(bedYamlPath).replace_extension(".log"), console);
+  if (fs::exists(bedPath)) {
+    log.line("bed " + spec.bedId + ": already settled (" + bedPath.string() + ")");
+    return bedPath;
+  }
+  const auto [nBig, nSmall] = beadCounts(spec.sim, spec.fill);
+  log.line("bed " + spec.bedId + ": filling " + std::to_string(nBig) + " big + " + std::to_string(nSmall) +
+           " small beads, volume ratio " + formatNumber(spec.fill.volumeRatio) + ", seed " +
+           std::to_string(spec.fill.seed));
+  const auto t0 = std::chrono::steady_clock::now();
+  Simulation sim(bedParams(spec));
+  FillReport rep = fillDrum(sim, spec.fill, [&](const std::string& s) { log.line("bed " + spec.bedId + ": " + s); });
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  BedFile bed{spec.bedId, engineVersion(), rep, sim.stepCount(), sim.checkpoint()};
+  writeBedFile(bedPath.string(), bed);
+  std::ostringstream s;
+  s << "bed " << spec.bedId << ": settled " << rep.nBig << " big + " << rep.nSmall << " small in "
+    << rep.settleTime_s << " s simulated (" << sim.stepCount() << " steps, " << wall << " s wall); fill fraction "
+    << rep.fillFraction << " (asked " << spec.fill.fillFraction << "), packing fraction " << rep.packingFraction
+    << ", final kinetic energy " << rep.finalKineticEnergy_J << " J per bead";
+  log.line(s.str());
+  return bedPath;
+}
+
+RunOutcome executeRun(const std::string& paramsPath, const RunOptions& options, std::ostream& console) {
+  const RunSpec spec = loadRunFile(paramsPath);
+  const fs::path dir = fs::path(paramsPath).parent_path();
+  const fs::path outDir = dir.parent_path().parent_path();
+  const fs::path h5Path = dir / "run.h5", journalPath = dir / "frames.journal", ckptPath = dir / "checkpoint.bin";
+  RunLog log(dir / "log.txt", console);
+  if (fs::exists(h5Path)) {
+    log.line("run " + spec.id + ": already complete (" + h5Path.string() + ")");
+    return RunOutcome::Done;
+  }
+  fs::remove(dir / "failed");
+  const FrameSchedule sched = frameSchedule(spec);
+  std::int64_t frame = 0;  // next frame to write
+  auto fail = [&](const std::string& why) {
+    log.line("run " + spec.id + ": FAILED: " + why);
+    atomicWrite(dir / "failed", why + "\n");
+    writeStatus(dir, "failed", frame, sched.frames, 0, 0, 0, why);
+    return RunOutcome::Failed;
+  };
+  try {
+    const fs::path bedPath = bedFilePath(outDir, spec.bedId);
+    if (!fs::exists(bedPath)) return fail("bed " + bedPath.string() + " does not exist (make it first: drumseg bed)");
+    const BedFile bed = readBedFile(bedPath.string());
+    if (bed.bedId != spec.bedId) return fail(bedPath.string() + " holds bed " + bed.bedId + ", not " + spec.bedId);
+
+    Simulation sim(bedParams(spec));
+    Checkpoint ck;
+    ck.runId = spec.id;
+    bool resumed = false;
+    if (fs::exists(ckptPath)) {
+      Checkpoint c;
+      if (decode(readAll(ckptPath), c) && c.runId == spec.id && fs::exists(journalPath) &&
+          fs::file_size(journalPath) >= static_cast<std::uintmax_t>(c.frames) * recordBytes(bed.report.nBig + bed.report.nSmall)) {
+        ck = c;
+        sim.restore(ck.state);
+        frame = ck.frames;
+        resumed = true;
+        const double rev = static_cast<double>(sched.stepOfFrame(frame - 1)) / sched.stepsPerRevolution;
+        ck.resumed += (ck.resumed.empty() ? "" : "; ") + utcNow() + " from checkpoint at frame " +
+                      std::to_string(frame - 1) + " (revolution " + formatNumber(rev) + ") on " + hostName();
+        log.line("run " + spec.id + ": resuming from checkpoint " + ckptPath.string() + " at frame " +
+                 std::to_string(frame - 1) + " of " + std::to_string(sched.frames - 1) + " (revolution " +
+                 formatNumber(rev) + ", run step " + std::to_string(sched.stepOfFrame(frame - 1)) + ")");
+      } else {
+        log.line("run " + spec.id + ": checkpoint " + ckptPath.string() +
+                 " is unusable (corrupt or its frames are missing); starting again from the bed");
+      }
+    }
+    if (!resumed) {
+      sim.restore(bed.state);
+      ck.bedSteps = sim.stepCount();
+      ck.startTime = utcNow();
+      if (fs::exists(journalPath) || fs::exists(ckptPath))
+        ck.resumed = utcNow() + " restarted from the bed (no usable checkpoint)";
+      log.line("run " + spec.id + " (" + spec.label + "): " + std::to_string(sim.particleCount()) + " beads, " +
+               formatNumber(spec.sim.drum.rpm) + " rpm (paper " + formatNumber(spec.paperRpm) + " rpm, Fr " +
+               formatNumber(spec.froudeNumber()) + "), " + formatNumber(spec.run.revolutions) + " revolutions, " +
+               std::to_string(sched.frames) + " frames, " + std::to_string(sched.totalSteps()) + " steps of " +
+               formatNumber(spec.sim.integration.dt_s) + " s");
+    }
+    sim.setRpm(spec.sim.drum.rpm);
+    const std::size_t n = sim.particleCount();
+    const std::size_t rec = recordBytes(n);
+    // Cut the journal back to the checkpoint's frames (a kill may have left more, or half a one).
+    {
+      if (!resumed) fs::remove(journalPath);
+      std::ofstream touch(journalPath, std::ios::app | std::ios::binary);
+    }
+    fs::resize_file(journalPath, static_cast<std::uintmax_t>(frame) * rec);
+    int jfd = ::open(journalPath.c_str(), O_WRONLY | O_APPEND);
+    if (jfd < 0) return fail("cannot open " + journalPath.string() + ": " + std::strerror(errno));
+    struct Closer {
+      int fd;
+      ~Closer() { ::close(fd); }
+    } closer{jfd};
+
+    const double dt = spec.sim.integration.dt_s;
+    const double revPerStep = dt * spec.sim.drum.rpm / 60.0;
+    const double angle0 = 0.0;  // the bed settles at rest with the drum at angle 0
+    FrameState state;
+    std::string buf(rec, '\0');
+    auto appendFrame = [&](std::int64_t runStep) {
+      sim.copyState(state);
+      JournalHeader jh{runStep, static_cast<double>(runStep) * dt, sim.drumAngle_rad() - angle0,
+                       static_cast<double>(runStep) * revPerStep, sim.kineticEnergy_J(), sim.potentialEnergy_J()};
+      std::memcpy(buf.data(), &jh, sizeof jh);
+      float* f = reinterpret_cast<float*>(buf.data() + sizeof jh);
+      const std::vector<Eigen::Vector3d>* arrays[3] = {&state.position, &state.velocity, &state.angularVelocity};
+      for (int a = 0; a < 3; ++a)
+        for (std::size_t i = 0; i < n; ++i)
+          for (int c = 0; c < 3; ++c) *f++ = static_cast<float>((*arrays[a])[i][c]);
+      if (::write(jfd, buf.data(), rec) != static_cast<ssize_t>(rec))
+        throw std::runtime_error("cannot append to " + journalPath.string() + ": " + std::strerror(errno));
+    };
+
+    Progress progress(static_cast<double>(n), sched.totalSteps(), dt, spec.sim.drum.rpm, options.progressBar,
+                      options.plainLineInterval_s, log.file(), console);
+    const std::int64_t firstFrame = frame;
+    if (frame == 0) {
+      appendFrame(0);
+      frame = 1;
+    }
+    progress.update(sched.stepOfFrame(frame - 1), true);
+    std::int64_t chunk = 50;  // steps per engine call, adapted to ~0.5 s for progress updates
+    while (frame < sched.frames) {
+      const std::int64_t target = sched.stepOfFrame(frame);
+      std::int64_t runStep = sim.stepCount() - ck.bedSteps;
+      while (runStep < target) {
+        const std::int64_t nSteps = std::min(chunk, target - runStep);
+        const auto t0 = std::chrono::steady_clock::now();
+        Health h = sim.step(nSteps);
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (!h.ok()) {
+          ::fsync(jfd);
+          return fail("engine health check at run step " + std::to_string(h.step - ck.bedSteps) + ": " + h.message +
+                      " (last good checkpoint kept: " + (fs::exists(ckptPath) ? ckptPath.string() : "none, the bed") + ")");
+        }
+        runStep = sim.stepCount() - ck.bedSteps;
+        if (wall > 0) chunk = std::clamp<std::int64_t>(static_cast<std::int64_t>(nSteps * 0.5 / wall), 1, 1 << 20);
+        progress.update(runStep, false);
+        writeStatus(dir, "running", frame, sched.frames, progress.fraction(), progress.eta_s(), progress.rate(), "");
+      }
+      appendFrame(runStep);
+      ++frame;
+      if (options.stopAfterFrames >= 0 && frame - firstFrame >= options.stopAfterFrames && frame < sched.frames) {
+        log.line("run " + spec.id + ": stopped after frame " + std::to_string(frame - 1) + " (as asked)");
+        return RunOutcome::Stopped;
+      }
+      if ((frame - 1) % sched.checkpointEvery == 0 && frame < sched.frames) {
+        ::fsync(jfd);
+        ck.frames = frame;
+        ck.state = sim.checkpoint();
+        atomicWrite(ckptPath, encode(ck));
+        log.file() << utcNow() << "  run " << spec.id << ": checkpoint at frame " << frame - 1 << "\n" << std::flush;
+      }
+    }
+    ::fsync(jfd);
+    progress.finish();
+
+    // Journal -> run.h5 (+ run.xdmf), then the journal goes.
+    RunMeta meta;
+    meta.runId = spec.id;
+    meta.bedId = spec.bedId;
+    meta.study = spec.study;
+    meta.label = spec.label;
+    meta.radius_m = spec.sim.drum.radius_m;
+    meta.length_m = spec.sim.drum.length_m;
+    meta.rpm = spec.sim.drum.rpm;
+    meta.paperRpm = spec.paperRpm;
+    meta.froudeReferenceRadius_m = spec.froudeReferenceRadius_m;
+    meta.volumeRatio = spec.fill.volumeRatio;
+    meta.fillFraction = spec.fill.fillFraction;
+    meta.bigDMin_m = spec.sim.big.dMin_m;
+    meta.bigDMax_m = spec.sim.big.dMax_m;
+    meta.smallDMin_m = spec.sim.small.dMin_m;
+    meta.smallDMax_m = spec.sim.small.dMax_m;
+    meta.density_kgpm3 = spec.sim.material.density_kgpm3;
+    meta.dt_s = dt;
+    meta.gravity_mps2 = spec.sim.integration.gravity_mps2;
+    meta.revolutions = spec.run.revolutions;
+    meta.framesPerRevolution = spec.run.framesPerRevolution;
+    meta.seed = static_cast<std::int64_t>(spec.fill.seed);
+    meta.achievedFillFraction = bed.report.fillFraction;
+    meta.achievedPackingFraction = bed.report.packingFraction;
+    meta.nBig = bed.report.nBig;
+    meta.nSmall = bed.report.nSmall;
+    meta.paramsYaml = readAll(paramsPath);
+    sim.copyState(state);
+    meta.particleRadius_m = state.radius_m;
+    meta.species.resize(n);
+    for (std::size_t i = 0; i < n; ++i) meta.species[i] = static_cast<std::uint8_t>(state.species[i]);
+    Provenance prov;
+    prov.drumsegVersion = engineVersion();
+#ifdef DRUMSEG_GIT_REVISION
+    prov.gitRevision = DRUMSEG_GIT_REVISION;
+#endif
+#ifdef DRUMSEG_COMPILER
+    prov.compiler = DRUMSEG_COMPILER;
+#endif
+    prov.host = hostName();
+    prov.startTime = ck.startTime;
+    prov.endTime = utcNow();
+    prov.resumed = ck.resumed;
+    prov.threads = spec.sim.integration.threads > 0 ? spec.sim.integration.threads : omp_get_max_threads();
+    std::ifstream journal(journalPath, std::ios::binary);
+    writeRunFile(h5Path.string(), meta, prov, static_cast<std::size_t>(sched.frames), [&](std::size_t, FrameRecord& r) {
+      journal.read(buf.data(), static_cast<std::streamsize>(rec));
+      if (!journal) throw std::runtime_error(journalPath.string() + ": fewer frames than expected");
+      JournalHeader jh;
+      std::memcpy(&jh, buf.data(), sizeof jh);
+      r.step = jh.step;
+      r.time_s = jh.time_s;
+      r.drumAngle_rad = jh.drumAngle_rad;
+      r.revolutions = jh.revolutions;
+      r.kineticEnergy_J = jh.kineticEnergy_J;
+      r.potentialEnergy_J = jh.potentialEnergy_J;
+      const float* f = reinterpret_cast<const float*>(buf.data() + sizeof jh);
+      r.position.assign(f, f + 3 * n);
+      r.velocity.assign(f + 3 * n, f + 6 * n);
+      r.angularVelocity.assign(f + 6 * n, f + 9 * n);
+    });
+    journal.close();
+    fs::remove(journalPath);
+    // The final state stays as checkpoint.bin, so a longer run could continue from it.
+    ck.frames = sched.frames;
+    ck.state = sim.checkpoint();
+    atomicWrite(ckptPath, encode(ck));
+    writeStatus(dir, "done", sched.frames, sched.frames, 1.0, 0, progress.rate(), "");
+    log.line("run " + spec.id + ": done, " + std::to_string(sched.frames) + " frames in " + h5Path.string() +
+             (ck.resumed.empty() ? std::string() : " (resumed: " + ck.resumed + ")"));
+    return RunOutcome::Done;
+  } catch (const StudyError&) {
+    throw;
+  } catch (const std::exception& e) {
+    return fail(e.what());
+  }
+}
+
+}  // namespace drumseg::study

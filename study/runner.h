@@ -1,0 +1,78 @@
+// Executing a planned study: settled beds and resumable runs.
+//
+// Layout under the study's output folder DIR (written by planStudy, see plan.h):
+//   DIR/beds/<bedId>.yaml   bed parameters        DIR/beds/<bedId>.bed   settled bed (made once)
+//   DIR/beds/<bedId>.log
+//   DIR/runs/<id>/params.yaml   resolved run parameters      analysis.yaml   analysis settings
+//   DIR/runs/<id>/run.h5, run.xdmf  the result (written as .tmp, renamed when complete)
+//   DIR/runs/<id>/log.txt   the run's log (appended across restarts)
+//   DIR/runs/<id>/status    one-line-per-field progress, rewritten at every frame
+//   DIR/runs/<id>/checkpoint.bin   last checkpoint (engine state + frame count), atomic
+//   DIR/runs/<id>/frames.journal   raw frames written so far (deleted when run.h5 is complete)
+//   DIR/runs/<id>/failed    present when the run failed; holds the reason
+//
+// A run restarts from its last checkpoint: the journal is cut back to the frames at that
+// checkpoint and the engine state restored, so the finished run.h5 holds bitwise the same
+// datasets as an uninterrupted run with the same thread count. Only the provenance attributes
+// (start/end time, host, `resumed`) differ.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "engine/simulation.h"
+#include "study/config.h"
+
+namespace drumseg::study {
+
+// Settled bed: engine checkpoint bytes behind a small text header.
+struct BedFile {
+  std::string bedId;
+  std::string engineVersion;
+  FillReport report;
+  std::int64_t steps = 0;  // engine steps spent settling
+  std::vector<std::uint8_t> state;
+};
+void writeBedFile(const std::string& path, const BedFile& bed);  // via path.tmp + rename
+BedFile readBedFile(const std::string& path);                     // checks header and checksum
+
+std::filesystem::path runDirectory(const std::filesystem::path& outDir, const std::string& runId);
+std::filesystem::path bedFilePath(const std::filesystem::path& outDir, const std::string& bedId);
+
+// Makes DIR/beds/<bedId>.bed from DIR/beds/<bedId>.yaml (no-op if it exists). Returns the path.
+std::filesystem::path makeBed(const std::string& bedYamlPath, std::ostream& console);
+
+struct RunOptions {
+  int progressBar = -1;             // -1: when stderr is a terminal; 0: never; 1: always
+  double plainLineInterval_s = 10;  // cadence of plain progress lines (logs, make -j)
+  // Tests: return RunOutcome::Stopped after this many frames were written in this call, as if
+  // killed (no checkpoint is written at the stop). -1: run to the end.
+  std::int64_t stopAfterFrames = -1;
+};
+
+enum class RunOutcome { Done, Failed, Stopped };
+
+// Runs DIR/runs/<id>/params.yaml to completion (or resumes it); its bed must exist. A health
+// failure or an I/O error writes `failed` and log lines with the message and returns Failed,
+// keeping the last good checkpoint. Bad parameters throw StudyError.
+RunOutcome executeRun(const std::string& paramsPath, const RunOptions& options, std::ostream& console);
+
+// Frame schedule of a run: frame k at run step round(k * stepsPerFrame), with
+// stepsPerFrame = 60 / (rpm * dt * framesPerRevolution).
+struct FrameSchedule {
+  double stepsPerRevolution = 0;
+  double stepsPerFrame = 0;
+  std::int64_t frames = 0;           // frames written, frame 0 included
+  std::int64_t checkpointEvery = 1;  // frames between checkpoints
+  std::int64_t stepOfFrame(std::int64_t k) const;
+  std::int64_t totalSteps() const { return stepOfFrame(frames - 1); }
+};
+FrameSchedule frameSchedule(const RunSpec& run);
+
+// Current UTC time, ISO 8601.
+std::string utcNow();
+
+}  // namespace drumseg::study
