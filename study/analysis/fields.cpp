@@ -164,6 +164,7 @@ VelocityProfile ProfileAccumulator::result() const {
     pr.temperature_m2ps2[k] = e.temperature;
   }
   pr.surface_m = pr.activeLayerBase_m = pr.activeLayerThickness_m = kNaN;
+  pr.activeLayerTemperature_m2ps2 = kNaN;
   if (occupied.empty()) return pr;
   std::nth_element(occupied.begin(), occupied.begin() + occupied.size() / 2, occupied.end());
   const double threshold = params_.surfaceDensityFraction * occupied[occupied.size() / 2];
@@ -190,6 +191,14 @@ VelocityProfile ProfileAccumulator::result() const {
     if (uAbove < 0 && uBelow >= 0) {
       pr.activeLayerBase_m = pr.s_m[k - 1] + bw * uBelow / (uBelow - uAbove);
       pr.activeLayerThickness_m = pr.surface_m - pr.activeLayerBase_m;
+      double sumT = 0, sumN = 0;
+      for (int j = 0; j < nBins_; ++j) {
+        if (pr.s_m[j] < pr.activeLayerBase_m || pr.s_m[j] > pr.surface_m) continue;
+        if (std::isnan(pr.temperature_m2ps2[j])) continue;
+        sumT += pr.temperature_m2ps2[j] * bins_[j].n;
+        sumN += bins_[j].n;
+      }
+      if (sumN > 0) pr.activeLayerTemperature_m2ps2 = sumT / sumN;
       break;
     }
   }

@@ -125,6 +125,9 @@ struct VelocityProfile {
   double surface_m = 0;                  // s of the free surface (NaN: not found)
   double activeLayerBase_m = 0;          // s of the zero of u below the surface (NaN: none)
   double activeLayerThickness_m = 0;     // surface_m - activeLayerBase_m (NaN: none)
+  double activeLayerTemperature_m2ps2 = 0;  // sample-weighted mean granular temperature of the
+                                            // bins with centres between base and surface (the
+                                            // paper's Fig. 12 quantity; NaN: no active layer)
   int frames = 0;
 };
 

@@ -151,6 +151,30 @@ TEST(Profile, ActiveLayerThicknessFromTheSignChange) {
   EXPECT_NEAR(pr.activeLayerThickness_m, 0.015, 1e-3);
 }
 
+TEST(Profile, NoisyFlowingLayerGivesThicknessAndTemperature) {
+  // The same linear flow with Gaussian noise sigma = 2 mm/s per component (dim 3): the active
+  // layer keeps its thickness, and its granular temperature is sigma^2.
+  const double angle = 25.0, a = angle * test::kPi / 180, G = 5.0, sZero = -0.005, sigma = 2e-3;
+  const Eigen::Vector2d t(std::cos(a), std::sin(a)), nrm(-std::sin(a), std::cos(a));
+  ProfileAccumulator acc(kR, {angle, 0.01, 0.002, 10, 0.5, false});
+  std::mt19937_64 rng(8);
+  std::normal_distribution<double> noise(0.0, sigma);
+  for (int f = 0; f < 4; ++f) {
+    const auto pos = to3d(test::pointsBelowLine(60000, kR - 1e-3, angle, 0.010 / std::cos(a), 500 + f));
+    std::vector<Eigen::Vector3d> v;
+    for (const auto& p : pos) {
+      const Eigen::Vector2d vel = G * (sZero - p.head<2>().dot(nrm)) * t;
+      v.emplace_back(vel.x() + noise(rng), vel.y() + noise(rng), noise(rng));
+    }
+    acc.addFrame(pos, v);
+  }
+  const VelocityProfile pr = acc.result();
+  EXPECT_NEAR(pr.activeLayerBase_m, sZero, 2e-4);
+  EXPECT_NEAR(pr.activeLayerThickness_m, 0.015, 1e-3);
+  // ~7 bins of ~100 samples: the pooled estimate is good to a few percent.
+  EXPECT_NEAR(pr.activeLayerTemperature_m2ps2, sigma * sigma, 0.1 * sigma * sigma);
+}
+
 TEST(Fields, RejectsBadParameters) {
   EXPECT_THROW(FieldAccumulator(0.1, {0.0, 10, false}), std::invalid_argument);
   EXPECT_THROW(FieldAccumulator(0.1, {0.005, 2, false}), std::invalid_argument);
