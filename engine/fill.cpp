@@ -71,7 +71,7 @@ void insertWithoutOverlap(const SimParams& p, std::vector<Bead>& beads, double y
     const double zr = halfL - bead.r - gap;
     if (rr <= 0 || zr < 0) throw std::runtime_error("fillDrum: a bead does not fit the drum");
     for (int attempt = 0;; ++attempt) {
-      if (attempt > 0 && attempt % 2000 == 0) {
+      if (attempt > 0 && attempt % 5000 == 0) {
         if (yTop >= R) throw std::runtime_error("fillDrum: the drum is too full to insert the beads without overlap");
         yTop = std::min(R, yTop + 2.0 * rMax);  // too crowded: let the region grow
       }
@@ -182,8 +182,9 @@ FillReport fillDrum(Simulation& sim, const FillParams& fill,
     beads.push_back({0, 0, 0, r, big ? Species::Big : Species::Small});
     vSolid += 4.0 / 3.0 * std::numbers::pi * r * r * r;
   }
-  // Start with a region that holds the beads at a solid fraction of about 0.3.
-  const double yTop = lineForArea(R, std::min(std::numbers::pi * R * R, vSolid / 0.3 / L));
+  // Start with a region that holds the beads at a solid fraction of about 0.38 (random
+  // sequential insertion of this size mix still succeeds there; a denser start settles sooner).
+  const double yTop = lineForArea(R, std::min(std::numbers::pi * R * R, vSolid / 0.38 / L));
   insertWithoutOverlap(p, beads, yTop, u);
   // Insertion order is bigs first; shuffle ids so species are mixed in id order as well.
   for (std::size_t k = beads.size(); k > 1; --k) {

@@ -1002,6 +1002,8 @@ Eigen::Vector3d SimulationAccess::wallSpring(const Simulation& sim, std::int64_t
   return {r[0], r[1], r[2]};
 }
 
+std::size_t SimulationAccess::neighbourEntries(const Simulation& sim) { return sim.impl_->nbr.size(); }
+
 std::int64_t SimulationAccess::rebuildCount(const Simulation& sim) { return sim.impl_->rebuilds; }
 
 }  // namespace drumseg

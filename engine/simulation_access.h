@@ -32,6 +32,8 @@ class SimulationAccess {
   static WallContactForce lastWallForce(const Simulation& sim, std::int64_t id, Wall wall);
   // Tangential spring of a particle-wall contact (m), in the lab frame.
   static Eigen::Vector3d wallSpring(const Simulation& sim, std::int64_t id, Wall wall);
+  // Entries of the half neighbour list (pairs within r_i + r_j + skin).
+  static std::size_t neighbourEntries(const Simulation& sim);
   // Number of neighbour-list rebuilds so far.
   static std::int64_t rebuildCount(const Simulation& sim);
 };

@@ -1,0 +1,80 @@
+// The standard speed case; see benchmark.h.
+#include "engine/benchmark.h"
+
+#include <chrono>
+#include <sstream>
+#include <stdexcept>
+
+#include "engine/simulation_access.h"
+
+namespace drumseg {
+
+SimParams benchParams(const BenchSettings& s, int threads) {
+  SimParams p;
+  p.drum.radius_m = 0.5 * s.drumDiameter_m;
+  p.drum.length_m = s.drumLength_m;
+  p.drum.rpm = 0.0;
+  p.contact.kn_Npm = s.kn_Npm;
+  p.contact.kt_Npm = 2.0 / 7.0 * s.kn_Npm;
+  p.integration.dt_s = s.dt_s;
+  p.integration.threads = threads;
+  return p;
+}
+
+FillParams benchFill(const BenchSettings& s) {
+  FillParams f;
+  f.volumeRatio = s.volumeRatio;
+  f.packingFraction = s.packingFraction;
+  f.seed = s.seed;
+  f.maxSettleTime_s = s.maxSettleTime_s;
+  return f;
+}
+
+std::vector<std::uint8_t> settleBenchBed(const BenchSettings& s, int threads,
+                                         const std::function<void(const std::string&)>& progress) {
+  Simulation sim(benchParams(s, threads));
+  const FillReport r = fillDrum(sim, benchFill(s), progress);
+  if (progress) {
+    std::ostringstream m;
+    m << "bench bed: " << r.nBig << " big + " << r.nSmall << " small, fill " << r.fillFraction
+      << ", packing " << r.packingFraction << ", settled in " << r.settleTime_s << " s simulated";
+    progress(m.str());
+  }
+  return sim.checkpoint();
+}
+
+BenchResult runBenchmark(const BenchSettings& s, const std::vector<std::uint8_t>& settledBed,
+                         int threads, const std::function<void(const std::string&)>& progress) {
+  Simulation sim(benchParams(s, threads));
+  sim.restore(settledBed);
+  sim.setRpm(s.rpm);
+  Health h = sim.step(s.warmupSteps);
+  if (!h.ok()) throw std::runtime_error("bench warm-up: " + h.message);
+  const std::int64_t rebuilds0 = SimulationAccess::rebuildCount(sim);
+  const auto t0 = std::chrono::steady_clock::now();
+  h = sim.step(s.timedSteps);
+  const auto t1 = std::chrono::steady_clock::now();
+  if (!h.ok()) throw std::runtime_error("bench: " + h.message);
+  BenchResult r;
+  r.threads = sim.threads();
+  r.particles = sim.particleCount();
+  r.steps = s.timedSteps;
+  r.wall_s = std::chrono::duration<double>(t1 - t0).count();
+  r.particleSteps_per_s = static_cast<double>(r.particles) * static_cast<double>(r.steps) / r.wall_s;
+  r.bytesPerParticle = static_cast<double>(sim.memoryBytes()) / static_cast<double>(r.particles);
+  r.rebuilds = SimulationAccess::rebuildCount(sim) - rebuilds0;
+  r.neighboursPerParticle = static_cast<double>(SimulationAccess::neighbourEntries(sim)) /
+                            static_cast<double>(r.particles);
+  if (progress) {
+    std::ostringstream m;
+    m.precision(4);
+    m << r.threads << " thread(s): " << r.particleSteps_per_s << " particle-steps/s, " << r.particles
+      << " particles, " << r.steps << " steps in " << r.wall_s << " s, " << r.rebuilds
+      << " rebuilds, " << r.neighboursPerParticle << " neighbours per particle, "
+      << r.bytesPerParticle << " bytes per particle";
+    progress(m.str());
+  }
+  return r;
+}
+
+}  // namespace drumseg

@@ -1,0 +1,47 @@
+// The bench scene at a small size (the full case is DISABLED_: minutes to settle).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+
+#include "engine/benchmark.h"
+
+namespace drumseg {
+namespace {
+
+TEST(Benchmark, SmallDrumRunsAndReportsNumbers) {
+  BenchSettings s;
+  s.drumDiameter_m = 0.02;
+  s.drumLength_m = 0.005;
+  s.maxSettleTime_s = 0.3;
+  s.warmupSteps = 10;
+  s.timedSteps = 50;
+  const std::vector<std::uint8_t> bed = settleBenchBed(s, 1);
+  const BenchResult r = runBenchmark(s, bed, 1);
+  EXPECT_EQ(r.threads, 1);
+  EXPECT_GT(r.particles, 500u);
+  EXPECT_GT(r.particleSteps_per_s, 0.0);
+  EXPECT_GT(r.neighboursPerParticle, 2.0);
+  EXPECT_GT(r.bytesPerParticle, 100.0);
+  EXPECT_LT(r.bytesPerParticle, 6000.0);
+}
+
+// The standard case: settles (or reads build dir's bench_bed.bin), then 1 thread and all.
+TEST(Benchmark, DISABLED_StandardCase) {
+  BenchSettings s;
+  const std::string cache = std::string(DRUMSEG_BINARY_DIR) + "/bench_bed.bin";
+  std::vector<std::uint8_t> bed;
+  if (std::ifstream in(cache, std::ios::binary); in) bed.assign(std::istreambuf_iterator<char>(in), {});
+  auto say = [](const std::string& m) { std::printf("%s\n", m.c_str()); std::fflush(stdout); };
+  if (bed.empty()) {
+    bed = settleBenchBed(s, 0, say);
+    std::ofstream(cache, std::ios::binary).write(reinterpret_cast<const char*>(bed.data()), bed.size());
+  }
+  const BenchResult one = runBenchmark(s, bed, 1, say);
+  const BenchResult all = runBenchmark(s, bed, 0, say);
+  std::printf("ratio %d threads / 1 thread: %.3f\n", all.threads, all.particleSteps_per_s / one.particleSteps_per_s);
+}
+
+}  // namespace
+}  // namespace drumseg
