@@ -1,0 +1,46 @@
+#include "render/gallery.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "tests/render/pixels.h"
+
+namespace drumseg::render {
+namespace {
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(FigureIndex, ListsFiguresInOrderWithEscapedCaptionsAndTable) {
+  const auto path = test::outDir() / "gallery" / "index.html";
+  const std::vector<FigureEntry> figs = {{"fig05.png", "Sun pattern, 2 rpm <10 rev>"},
+                                         {"fig08.png", "Index & revolutions"}};
+  const std::vector<SummaryTable> tables = {
+      {"Repose angle", {"rpm", "ours (deg)", "paper (deg)"}, {{"2", "33.9", "33.5"}}}};
+  writeFigureIndex(path, "ci study", figs, tables);
+  const std::string html = slurp(path);
+  const auto a = html.find("src=\"fig05.png\""), b = html.find("src=\"fig08.png\"");
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_NE(b, std::string::npos);
+  EXPECT_LT(a, b);
+  EXPECT_NE(html.find("Sun pattern, 2 rpm &lt;10 rev&gt;"), std::string::npos);
+  EXPECT_NE(html.find("Index &amp; revolutions"), std::string::npos);
+  EXPECT_NE(html.find("<th>ours (deg)</th>"), std::string::npos);
+  EXPECT_NE(html.find("<td>33.9</td>"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
+}
+
+TEST(FigureIndex, RejectsRaggedTable) {
+  const std::vector<SummaryTable> tables = {{"t", {"a", "b"}, {{"1"}}}};
+  EXPECT_THROW(writeFigureIndex(test::outDir() / "gallery" / "bad.html", "x", {}, tables),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace drumseg::render
