@@ -1,0 +1,290 @@
+#include "study/imaging/photo_command.h"
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "render/image_io.h"
+#include "study/imaging/bright_spots.h"
+
+namespace drumseg::imaging {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string fmt(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+double parseNumber(const std::string& option, const std::string& text) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || !std::isfinite(v)) {
+    throw std::invalid_argument(option + ": '" + text + "' is not a number");
+  }
+  return v;
+}
+
+int parseInt(const std::string& option, const std::string& text, int lo, int hi) {
+  const double v = parseNumber(option, text);
+  if (v != std::floor(v) || v < lo || v > hi) {
+    throw std::invalid_argument(option + ": " + text + " must be a whole number in [" +
+                                std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  return static_cast<int>(v);
+}
+
+std::vector<double> parseList(const std::string& option, const std::string& text,
+                              std::size_t minCount, std::size_t maxCount) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(parseNumber(option, item));
+  if (out.size() < minCount || out.size() > maxCount) {
+    throw std::invalid_argument(option + ": '" + text + "' needs " + std::to_string(minCount) +
+                                (minCount == maxCount ? "" : "-" + std::to_string(maxCount)) +
+                                " comma-separated numbers");
+  }
+  return out;
+}
+
+// Writes text to path atomically (path.tmp, then rename).
+void writeText(const fs::path& path, const std::string& text) {
+  fs::path tmp = path;
+  tmp += ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    if (!out) throw std::runtime_error("cannot write '" + tmp.string() + "'");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw std::runtime_error("cannot rename '" + tmp.string() + "': " + ec.message());
+}
+
+struct Arguments {
+  std::vector<fs::path> images;
+  std::optional<DrumCircle> drum;
+  double drumRadius_m = 0.1;
+  std::optional<int> threshold, bigArea, smallArea;
+  int maxArea = 0;
+  std::optional<std::array<int, 3>> calibrate;
+  ImageMixingOptions mixing;
+  fs::path out = ".";
+  bool help = false;
+};
+
+Arguments parse(const std::vector<std::string>& args) {
+  Arguments a;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    if (arg == "-h" || arg == "--help") {
+      a.help = true;
+      continue;
+    }
+    if (arg.rfind("--", 0) != 0) {
+      a.images.emplace_back(arg);
+      continue;
+    }
+    std::string key = arg, value;
+    if (const auto eq = arg.find('='); eq != std::string::npos) {
+      key = arg.substr(0, eq);
+      value = arg.substr(eq + 1);
+    } else {
+      if (i + 1 >= args.size()) throw std::invalid_argument(arg + " needs a value");
+      value = args[++i];
+    }
+    if (key == "--drum") {
+      const auto v = parseList(key, value, 3, 3);
+      a.drum = DrumCircle{v[0], v[1], v[2]};
+    } else if (key == "--drum-radius-m") {
+      a.drumRadius_m = parseNumber(key, value);
+      if (!(a.drumRadius_m > 0)) throw std::invalid_argument(key + ": " + value + " must be > 0");
+    } else if (key == "--threshold") {
+      a.threshold = parseInt(key, value, 1, 255);
+    } else if (key == "--big-area") {
+      a.bigArea = parseInt(key, value, 2, 1000000);
+    } else if (key == "--small-area") {
+      a.smallArea = parseInt(key, value, 1, 1000000);
+    } else if (key == "--max-area") {
+      a.maxArea = parseInt(key, value, 0, 100000000);
+    } else if (key == "--calibrate") {
+      const auto v = parseList(key, value, 2, 3);
+      for (double x : v) {
+        if (x != std::floor(x) || x < 0) {
+          throw std::invalid_argument(key + ": '" + value + "' needs whole pixel numbers >= 0");
+        }
+      }
+      a.calibrate = std::array<int, 3>{static_cast<int>(v[0]), static_cast<int>(v[1]),
+                                       v.size() == 3 ? static_cast<int>(v[2]) : 150};
+    } else if (key == "--cell-size-m") {
+      a.mixing.grid.cellSize_m = parseNumber(key, value);
+      if (!(a.mixing.grid.cellSize_m > 0)) {
+        throw std::invalid_argument(key + ": " + value + " must be > 0");
+      }
+    } else if (key == "--min-occupancy") {
+      a.mixing.grid.minOccupancy = parseNumber(key, value);
+      if (!(a.mixing.grid.minOccupancy >= 0)) {
+        throw std::invalid_argument(key + ": " + value + " must be >= 0");
+      }
+    } else if (key == "--d-big-m" || key == "--d-small-m") {
+      const double d = parseNumber(key, value);
+      if (!(d > 0)) throw std::invalid_argument(key + ": " + value + " must be > 0");
+      (key == "--d-big-m" ? a.mixing.bigDiameter_m : a.mixing.smallDiameter_m) = d;
+    } else if (key == "--out") {
+      a.out = value;
+    } else {
+      throw std::invalid_argument("unknown option '" + key + "' (see drumseg photo --help)");
+    }
+  }
+  a.mixing.drumRadius_m = a.drumRadius_m;
+  if (!a.help && a.images.empty()) {
+    throw std::invalid_argument("drumseg photo: no IMAGE given (see drumseg photo --help)");
+  }
+  for (std::size_t i = 0; i < a.images.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (a.images[i].stem() == a.images[j].stem()) {
+        throw std::invalid_argument("images '" + a.images[j].string() + "' and '" +
+                                    a.images[i].string() + "' share the name '" +
+                                    a.images[i].stem().string() +
+                                    "': their outputs would overwrite each other");
+      }
+    }
+  }
+  return a;
+}
+
+}  // namespace
+
+std::string photoUsage() {
+  return "usage: drumseg photo IMAGE... [options]\n"
+         "  Bright-spot image analysis of front photos of a drum (paper section 3): finds the\n"
+         "  specular highlight of each bead, tells big from small by its area, and computes the\n"
+         "  weighted Lacey mixing index on the simulation's grid.\n"
+         "  --drum cx,cy,r_px     drum centre and inner radius in pixels (default: found from\n"
+         "                        the rim)\n"
+         "  --drum-radius-m R     drum radius in metres (default 0.1)\n"
+         "  --threshold G         gray level of a bright pixel, 1-255 (default 215)\n"
+         "  --big-area A          bright areas of A px or more are big beads (default 9)\n"
+         "  --small-area A        bright areas below A px are noise (default 1)\n"
+         "  --max-area A          bright areas above A px are rejected (default 0 = none)\n"
+         "  --calibrate x,y[,s]   pick threshold and areas from the s x s window (default 150)\n"
+         "                        with upper-left corner x,y of each image\n"
+         "  --cell-size-m C       mixing-index grid cell (default 0.01)\n"
+         "  --min-occupancy N     cells with fewer equivalent small beads are skipped (10)\n"
+         "  --d-big-m D           diameter a detected big bead counts with (1.8e-3)\n"
+         "  --d-small-m D         ... small bead, also the equivalent-bead reference (0.85e-3)\n"
+         "  --out DIR             output folder (default .)\n";
+}
+
+int photoCommand(const std::vector<std::string>& args) {
+  const Arguments a = parse(args);
+  if (a.help) {
+    std::cout << photoUsage();
+    return 0;
+  }
+  SpotOptions explicitSpots;
+  if (a.threshold) explicitSpots.threshold = *a.threshold;
+  if (a.bigArea) explicitSpots.bigMinArea_px = *a.bigArea;
+  if (a.smallArea) explicitSpots.smallMinArea_px = *a.smallArea;
+  explicitSpots.maxArea_px = a.maxArea;
+  if (!a.calibrate) checkSpotOptions(explicitSpots);
+
+  std::error_code ec;
+  fs::create_directories(a.out, ec);
+  if (ec || !fs::is_directory(a.out)) {
+    throw std::runtime_error("--out: cannot create the folder '" + a.out.string() +
+                             "': " + ec.message());
+  }
+  std::ostringstream summary;
+  summary << "image,width_px,height_px,drum_cx_px,drum_cy_px,drum_r_px,threshold,small_area_px,"
+             "big_area_px,big,small,weighted_lacey,lacey,small_fraction,cells_used\n";
+  int firstWidth = -1, firstHeight = -1;
+  fs::path firstImage;
+  for (const fs::path& file : a.images) {
+    const render::Image image = render::readImage(file);
+    if (image.empty()) throw render::ImageError(file, "the image has no pixels");
+    if (firstWidth < 0) {
+      firstWidth = image.width;
+      firstHeight = image.height;
+      firstImage = file;
+    } else if (a.drum && (image.width != firstWidth || image.height != firstHeight)) {
+      throw std::invalid_argument(
+          file.string() + ": image is " + std::to_string(image.width) + "x" +
+          std::to_string(image.height) + " px but " + firstImage.string() + " is " +
+          std::to_string(firstWidth) + "x" + std::to_string(firstHeight) +
+          " px; one --drum circle needs images of one size (the paper's step 1)");
+    }
+    const GrayImage gray = toGray(image);
+    const DrumCircle drum = a.drum ? *a.drum : detectDrum(gray, file.string());
+    checkDrumCircle(drum, gray.width, gray.height, file.string());
+
+    SpotOptions spots = explicitSpots;
+    if (a.calibrate) {
+      const auto [x0, y0, size] = *a.calibrate;
+      if (x0 + size > gray.width || y0 + size > gray.height) {
+        throw std::invalid_argument(file.string() + ": --calibrate window (" +
+                                    std::to_string(x0) + ", " + std::to_string(y0) + ", size " +
+                                    std::to_string(size) + ") leaves the " +
+                                    std::to_string(gray.width) + "x" +
+                                    std::to_string(gray.height) + " px image");
+      }
+      try {
+        spots = calibrateSpots(gray, drum, x0, y0, size, explicitSpots).options;
+      } catch (const std::exception& e) {
+        throw std::runtime_error(file.string() + ": " + e.what());
+      }
+      if (a.threshold) spots.threshold = *a.threshold;
+      if (a.bigArea) spots.bigMinArea_px = *a.bigArea;
+      if (a.smallArea) spots.smallMinArea_px = *a.smallArea;
+      checkSpotOptions(spots);
+    }
+    const std::vector<Detection> detections = detectBrightSpots(gray, drum, spots);
+    const analysis::MixingResult index = imageMixingIndex(detections, drum, a.mixing);
+    int nBig = 0, nSmall = 0;
+    std::ostringstream csv;
+    csv << "x_px,y_px,class,area_px,peak_gray\n";
+    for (const Detection& d : detections) {
+      const bool small = d.beadClass == BeadClass::Small;
+      (small ? nSmall : nBig)++;
+      csv << fmt(d.x_px) << ',' << fmt(d.y_px) << ',' << (small ? "small" : "big") << ','
+          << d.area_px << ',' << d.peakGray << '\n';
+    }
+    const std::string stem = file.stem().string();
+    writeText(a.out / (stem + "_detections.csv"), csv.str());
+    std::ostringstream row;
+    row << file.string() << ',' << gray.width << ',' << gray.height << ','
+        << fmt(drum.centreX_px) << ',' << fmt(drum.centreY_px) << ',' << fmt(drum.radius_px)
+        << ',' << spots.threshold << ',' << spots.smallMinArea_px << ',' << spots.bigMinArea_px
+        << ',' << nBig << ',' << nSmall << ',' << fmt(index.weightedLacey) << ','
+        << fmt(index.lacey) << ',' << fmt(index.smallFraction) << ',' << index.cellsUsed << '\n';
+    const std::string header =
+        "image,width_px,height_px,drum_cx_px,drum_cy_px,drum_r_px,threshold,small_area_px,"
+        "big_area_px,big,small,weighted_lacey,lacey,small_fraction,cells_used\n";
+    writeText(a.out / (stem + "_index.csv"), header + row.str());
+    summary << row.str();
+    render::writePng(annotate(image, detections, drum), a.out / (stem + "_annotated.png"));
+    std::cout << file.string() << ": " << nBig << " big, " << nSmall
+              << " small, weighted Lacey M = " << fmt(index.weightedLacey) << " (Lacey "
+              << fmt(index.lacey) << ", " << index.cellsUsed << " cells, threshold "
+              << spots.threshold << ", big >= " << spots.bigMinArea_px << " px)\n";
+  }
+  writeText(a.out / "photo_summary.csv", summary.str());
+  return 0;
+}
+
+}  // namespace drumseg::imaging

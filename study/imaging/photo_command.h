@@ -1,0 +1,34 @@
+// `drumseg photo`: the paper's image analysis on a user's own front photos of a drum.
+//
+//   drumseg photo IMAGE... [--drum cx,cy,r_px] [--drum-radius-m 0.1] [--threshold G]
+//                 [--big-area A] [--small-area A] [--max-area A] [--calibrate x,y[,size]]
+//                 [--cell-size-m 0.01] [--min-occupancy 10] [--d-big-m 1.8e-3]
+//                 [--d-small-m 0.85e-3] [--out DIR]
+//
+// For each IMAGE (PNG or JPEG) it writes into DIR (default: the current folder):
+//   <stem>_detections.csv  x_px,y_px,class,area_px,peak_gray (class big|small)
+//   <stem>_index.csv       the weighted Lacey index and classical Lacey index with the counts,
+//                          thresholds and drum circle used
+//   <stem>_annotated.png   the photo with big beads ringed cyan, small red, the drum green
+// and one row per image in DIR/photo_summary.csv; prints one line per image.
+// Without --drum the drum is found from its rim (imaging::detectDrum). With --calibrate the
+// brightness threshold and area boundaries come from that window of each image
+// (imaging::calibrateSpots); --threshold, --big-area, --small-area given as well win over the
+// calibrated values. Several images share one --drum only if they have the same size.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace drumseg::imaging {
+
+// args: the words after "photo". Returns 0. Throws std::invalid_argument for a bad argument
+// (naming it and its value), render::ImageError for an unreadable or empty image file, and
+// std::invalid_argument / std::runtime_error naming the file for a wrong-sized image, a drum
+// circle outside the image or a failed calibration or drum detection.
+int photoCommand(const std::vector<std::string>& args);
+
+// The usage text printed by `drumseg photo --help`.
+std::string photoUsage();
+
+}  // namespace drumseg::imaging

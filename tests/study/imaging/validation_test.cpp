@@ -1,0 +1,118 @@
+// study/imaging/validation: the paper's accuracy check (19 sub-images of 150x150 px) on renders
+// of a known bed: recognition >= 99% of big and small front beads without noise, the index from
+// the image within 0.01 of the particle-based surface index, and how noise and uneven lighting
+// degrade it (printed).
+#include "study/imaging/validation.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/study/imaging/test_beds.h"
+
+namespace {
+
+using namespace drumseg;
+
+const imaging::testing::TestBed& bed() {
+  static const imaging::testing::TestBed b = imaging::testing::makeTestBed();
+  return b;
+}
+
+imaging::PhotoValidation run(const imaging::PhotoValidationOptions& o) {
+  return imaging::validatePhotoMethod(bed().position_m, bed().diameter_m, bed().isSmall,
+                                      bed().drumRadius_m, bed().drumLength_m, o);
+}
+
+void print(const char* label, const imaging::PhotoValidation& v) {
+  const auto& w = v.whole;
+  const auto& s = v.subImageTotals;
+  std::printf(
+      "%s: threshold %d, big >= %d px | whole: big %d/%d recognised (%.2f%%), small %d/%d "
+      "(%.2f%%), count rates %.2f%% / %.2f%%, false %d | small conc. error %.2f%% | M image "
+      "%.4f vs surface %.4f (error %.4f, %.2f%%) | %d sub-images: big %d->%d (%.2f%%), small "
+      "%d->%d (%.2f%%), conc. error %.2f%%\n",
+      label, v.spotsUsed.threshold, v.spotsUsed.bigMinArea_px, w.recognisedBig, w.trueBig,
+      100 * w.bigRecognition(), w.recognisedSmall, w.trueSmall, 100 * w.smallRecognition(),
+      100 * w.bigCountRate(), 100 * w.smallCountRate(), w.unmatchedDetections,
+      100 * v.smallConcentrationError, v.imageIndex.weightedLacey, v.surfaceIndex.weightedLacey,
+      v.indexError, 100 * v.indexRelativeError, v.subImagesUsed, s.trueBig, s.detectedBig,
+      100 * s.bigCountRate(), s.trueSmall, s.detectedSmall, 100 * s.smallCountRate(),
+      100 * v.subImageMeanConcentrationError);
+}
+
+TEST(PhotoValidation, CleanRenderMeetsThePaperAccuracy) {
+  const imaging::PhotoValidation v = run({});
+  print("clean", v);
+  EXPECT_EQ(v.whole.trueBig + v.whole.trueSmall, bed().frontCount);
+  EXPECT_GE(v.whole.bigRecognition(), 0.99);
+  EXPECT_GE(v.whole.smallRecognition(), 0.99);
+  EXPECT_GE(v.whole.bigCountRate(), 0.99);
+  EXPECT_GE(v.whole.smallCountRate(), 0.99);
+  EXPECT_LT(v.smallConcentrationError, 0.02);
+  EXPECT_LT(v.indexError, 0.01);
+  EXPECT_GT(v.surfaceIndex.weightedLacey, 0.05);  // the bed is segregated: a real test
+  EXPECT_EQ(v.subImagesUsed, 19);
+  EXPECT_GE(v.subImageTotals.bigRecognition(), 0.99);
+  EXPECT_GE(v.subImageTotals.smallRecognition(), 0.99);
+  EXPECT_EQ(v.notRecognised_px.size(),
+            static_cast<std::size_t>(v.whole.trueBig - v.whole.recognisedBig +
+                                     v.whole.trueSmall - v.whole.recognisedSmall));
+  const render::Image figure = imaging::validationFigure(v);
+  EXPECT_EQ(figure.width, 1920);
+  EXPECT_EQ(figure.channels, 3);
+}
+
+TEST(PhotoValidation, CalibratedThresholdsDoAsWell) {
+  imaging::PhotoValidationOptions o;
+  o.calibrate = true;
+  const imaging::PhotoValidation v = run(o);
+  print("calibrated", v);
+  EXPECT_GE(v.calibrationX_px, 0);
+  EXPECT_GE(v.whole.bigRecognition(), 0.99);
+  EXPECT_GE(v.whole.smallRecognition(), 0.99);
+  EXPECT_LT(v.indexError, 0.01);
+}
+
+TEST(PhotoValidation, NoiseAndUnevenLightDegradeGracefully) {
+  imaging::PhotoValidationOptions o;
+  o.calibrate = true;
+  o.photo.noiseSigma = 8;
+  o.photo.illuminationGradient = 0.4;
+  o.photo.vignette = 0.2;
+  const imaging::PhotoValidation moderate = run(o);
+  print("noise 8, gradient 0.4, vignette 0.2", moderate);
+  EXPECT_GE(moderate.whole.bigRecognition(), 0.98);
+  EXPECT_GE(moderate.whole.smallRecognition(), 0.98);
+  EXPECT_LT(moderate.indexError, 0.015);
+
+  // Harsh: the bottom of the drum gets ~0.37 of the light at its centre, so the dimmest
+  // highlights fall below the threshold and shrink: big beads are lost or read as small (the
+  // paper: "the errors ... mainly come from non-uniform illumination"). Bounds = measured
+  // values less a margin, to catch regressions.
+  o.photo.noiseSigma = 20;
+  o.photo.illuminationGradient = 0.8;
+  o.photo.vignette = 0.4;
+  const imaging::PhotoValidation harsh = run(o);
+  print("noise 20, gradient 0.8, vignette 0.4", harsh);
+  EXPECT_GE(harsh.whole.bigRecognition(), 0.5);     // measured 0.63
+  EXPECT_GE(harsh.whole.smallRecognition(), 0.9);   // measured 0.97
+  EXPECT_LT(harsh.indexError, 0.04);                // measured 0.020
+  EXPECT_LT(harsh.whole.bigRecognition(), moderate.whole.bigRecognition());
+
+  // Noise alone (the highlights saturate, the bodies stay far below the threshold): robust,
+  // as the paper says of the method.
+  imaging::PhotoValidationOptions noisy;
+  noisy.photo.noiseSigma = 20;
+  const imaging::PhotoValidation n = run(noisy);
+  print("noise 20 alone", n);
+  EXPECT_GE(n.whole.bigRecognition(), 0.99);
+  EXPECT_GE(n.whole.smallRecognition(), 0.98);
+}
+
+TEST(PhotoValidation, RefusesMismatchedInput) {
+  std::vector<Eigen::Vector3d> pos(3);
+  std::vector<double> d(2, 1e-3);
+  std::vector<std::uint8_t> s(3, 0);
+  EXPECT_THROW(imaging::validatePhotoMethod(pos, d, s, 0.1, 0.01, {}), std::invalid_argument);
+}
+
+}  // namespace
