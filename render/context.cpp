@@ -47,8 +47,11 @@ struct OffscreenContext::Impl {
   int width_px = 0;
   int height_px = 0;
 
+  // Makes our context current on this thread with a colour buffer of w x h (reallocated only
+  // when the size changes). Done at every figure so that several contexts can take turns.
   void bind(int w, int h) {
-    buffer.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4, 0);
+    const std::size_t bytes = static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4;
+    if (buffer.size() != bytes) buffer.assign(bytes, 0);
     if (!OSMesaMakeCurrent(context, buffer.data(), GL_UNSIGNED_BYTE, w, h))
       throw std::runtime_error("OSMesaMakeCurrent failed for " + std::to_string(w) + "x" +
                                std::to_string(h) + " px");
@@ -107,8 +110,9 @@ vtkGenericOpenGLRenderWindow* OffscreenContext::beginFigure(int width_px, int he
   checkSize(width_px, height_px);
   auto* win = impl_->window.Get();
   win->GetRenderers()->RemoveAllItems();
-  if (width_px != impl_->width_px || height_px != impl_->height_px) {
-    impl_->bind(width_px, height_px);
+  const bool resized = width_px != impl_->width_px || height_px != impl_->height_px;
+  impl_->bind(width_px, height_px);
+  if (resized) {
     win->SetScreenSize(width_px, height_px);
     win->SetSize(width_px, height_px);
   }

@@ -1,6 +1,7 @@
 // An offscreen OpenGL context for VTK with no X server: an OSMesa context made current by us
-// and a vtkGenericOpenGLRenderWindow that renders into it. One per process (or per thread) is
-// enough; every figure function takes it and reuses it, resizing as needed.
+// and a vtkGenericOpenGLRenderWindow that renders into it. One per process is enough; every
+// figure function takes it and reuses it, resizing as needed. Use it from one thread (OpenGL
+// contexts are per thread); several contexts may take turns, each figure makes its own current.
 //
 // Needs the GLX stand-ins (render/glx_osmesa_shim.cpp, CMake object library
 // drumseg_render_gl) linked, exported, into the executable.

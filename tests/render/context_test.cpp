@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 
 #include <vtkActor.h>
@@ -60,6 +61,57 @@ TEST(OffscreenContext, RendersSphereWithoutDisplay) {
   const double share = static_cast<double>(red) / (dims[0] * dims[1]);
   EXPECT_NEAR(share, 3.14159265 / 16.0, 0.196 * 0.05);
   ctx.writePng(std::string(DRUMSEG_BINARY_DIR) + "/render_test_out/sphere.png");
+}
+
+}  // namespace
+
+#include "render/chart.h"
+#include "render/fieldmap.h"
+#include "render/snapshot.h"
+#include "tests/render/pixels.h"
+
+namespace {
+
+using namespace drumseg::render;
+
+long countGolden(const test::Pixels& p) {
+  long n = 0;
+  for (int y = 0; y < p.height; ++y)
+    for (int x = 0; x < p.width; ++x) n += test::classify(p.at(x, y)) == test::Kind::Golden;
+  return n;
+}
+
+// One context serves figures of every kind and size in turn, and two contexts can alternate:
+// the same snapshot drawn before and after a chart and a field map, and from a second context,
+// gives the same golden pixel count.
+TEST(OffscreenContext, ReusedAcrossFigureKindsAndAlternatingContexts) {
+  unsetenv("DISPLAY");
+  std::vector<double> x = {0.0, 0.03}, y = {-0.02, -0.05}, r = {0.005, 0.004};
+  std::vector<std::uint8_t> s = {0, 0};
+  SnapshotScene scene{{x, y, r, s}, 0.1, {}};
+  SnapshotStyle style;
+  style.width_px = 500;
+  style.height_px = 400;
+  const auto dir = test::outDir();
+  OffscreenContext a(64, 64), b(32, 32);
+  writeSnapshot(a, scene, style, dir / "reuse_1.png");
+  ChartPanel panel;
+  panel.series = {Series{"line", {0.0, 1.0}, {0.0, 1.0}}};
+  writeChart(a, panel, 700, 300, dir / "reuse_chart.png");
+  std::vector<double> value(4, 1.0);
+  ScalarField field{{2, 2, -0.1, -0.1, 0.1, 0.1}, value};
+  FieldMapScene map;
+  map.scalar = &field;
+  writeFieldMap(a, map, {}, dir / "reuse_map.png");
+  writeSnapshot(b, scene, style, dir / "reuse_b.png");
+  writeSnapshot(a, scene, style, dir / "reuse_2.png");
+  const long first = countGolden(test::load(dir / "reuse_1.png"));
+  const double ppm = snapshotGeometry(0.1, 500, 400).pixelsPerMetre;
+  EXPECT_NEAR(first, 3.14159265 * (std::pow(0.005 * ppm, 2) + std::pow(0.004 * ppm, 2)),
+              0.05 * first);
+  EXPECT_EQ(countGolden(test::load(dir / "reuse_2.png")), first);
+  EXPECT_EQ(countGolden(test::load(dir / "reuse_b.png")), first);
+  EXPECT_EQ(test::load(dir / "reuse_chart.png").width, 700);
 }
 
 }  // namespace
