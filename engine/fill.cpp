@@ -191,7 +191,14 @@ FillReport fillDrum(Simulation& sim, const FillParams& fill,
     const std::size_t j = static_cast<std::size_t>(u(0.0, static_cast<double>(k)));
     std::swap(beads[k - 1], beads[std::min(j, k - 1)]);
   }
-  for (const Bead& b : beads) sim.addParticle({b.x, b.y, b.z}, b.r, b.species);
+  // The first settling is a drop from the insertion region: impacts of soft beads (kn = 80 N/m
+  // falls up to a drum diameter) overlap more than a run allows, so this phase alone runs
+  // with a looser overlap limit (0.9 r, still no passing through). The bed is then rebuilt in
+  // `sim` with the caller's parameters and settles again.
+  SimParams pDrop = p;
+  pDrop.integration.maxOverlapFraction = std::max(p.integration.maxOverlapFraction, 0.9);
+  Simulation drop(pDrop);
+  for (const Bead& b : beads) drop.addParticle({b.x, b.y, b.z}, b.r, b.species);
   if (progress) {
     std::ostringstream s;
     s << "inserted " << nBig << " big and " << nSmall << " small beads below y = " << yTop << " m";
@@ -200,27 +207,25 @@ FillReport fillDrum(Simulation& sim, const FillParams& fill,
 
   const double g = std::max(p.integration.gravity_mps2, 1e-12);
   FillReport rep;
-  rep.settleTime_s = settle(sim, fill, std::sqrt(2.0 * (yTop + R) / g), "settle", progress);
+  rep.settleTime_s = settle(drop, fill, std::sqrt(2.0 * (yTop + R) / g), "settle", progress);
 
   // Level: drop the beads whose centre lies above the fill line, then settle again.
   const double yLine = lineForArea(R, fill.fillFraction * std::numbers::pi * R * R);
   FrameState st;
-  sim.copyState(st);
+  drop.copyState(st);
   std::size_t kept = 0;
-  for (std::size_t k = 0; k < st.size(); ++k) kept += st.position[k].y() <= yLine;
-  if (kept < st.size()) {
-    Simulation levelled(p);
-    for (std::size_t k = 0; k < st.size(); ++k)
-      if (st.position[k].y() <= yLine) levelled.addParticle(st.position[k], st.radius_m[k], st.species[k]);
-    if (progress) {
-      std::ostringstream s;
-      s << "levelled: removed " << st.size() - kept << " beads above y = " << yLine << " m";
-      progress(s.str());
-    }
-    sim = std::move(levelled);
-    rep.settleTime_s += settle(sim, fill, 0.02, "settle after levelling", progress);
-    sim.copyState(st);
+  for (std::size_t k = 0; k < st.size(); ++k) {
+    if (st.position[k].y() > yLine) continue;
+    sim.addParticle(st.position[k], st.radius_m[k], st.species[k]);
+    ++kept;
   }
+  if (progress) {
+    std::ostringstream s;
+    s << "levelled: removed " << st.size() - kept << " beads above y = " << yLine << " m";
+    progress(s.str());
+  }
+  rep.settleTime_s += settle(sim, fill, 0.02, "settle after levelling", progress);
+  sim.copyState(st);
 
   for (std::size_t k = 0; k < st.size(); ++k) (st.species[k] == Species::Big ? rep.nBig : rep.nSmall)++;
   const double ySurface = surfaceHeight(p, st, yLine);

@@ -77,6 +77,7 @@ struct Simulation::Impl {
   std::vector<double> frc;     // 3 per particle, last force incl. gravity
   std::vector<double> trq;     // 3 per particle
   std::vector<double> mass, invMass, invInertia;
+  std::vector<double> sqrtMass;  // for the wall damping, sqrt(mi)
   std::vector<Species> species;
   std::vector<std::int32_t> idOf;     // internal index -> id
   std::vector<std::int32_t> indexOf;  // id -> internal index
@@ -87,6 +88,7 @@ struct Simulation::Impl {
   std::vector<std::int32_t> nbrOffset;  // n + 1
   std::vector<std::int32_t> nbr;
   std::vector<double> hist;             // 3 per entry: spring of i relative to j
+  std::vector<double> pairMass;         // per entry: sqrt(mEff) (fixed k) or mEff (per pair)
   std::vector<std::int32_t> slabBegin;  // particle index range of each x slab
   bool listValid = false;
   bool forcesValid = false;
@@ -236,6 +238,7 @@ struct Simulation::Impl {
     permute(mass, 1, scratchD);
     permute(invMass, 1, scratchD);
     permute(invInertia, 1, scratchD);
+    permute(sqrtMass, 1, scratchD);
     permute(wallXi, 3 * kWalls, scratchD);
     if (recordWall) permute(wallRecord, 3 * kWalls, scratchD);
     {
@@ -281,6 +284,21 @@ struct Simulation::Impl {
     }
     listValid = true;
     historyMapPending = false;
+    computePairMass();
+  }
+
+  // The pair's mass term, once per rebuild instead of a division and a root per contact and step.
+  void computePairMass() {
+    const std::int64_t np = static_cast<std::int64_t>(n());
+    pairMass.resize(nbr.size());
+    const bool pp = perPairStiffness;
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::int64_t i = 0; i < np; ++i)
+      for (std::int32_t k = nbrOffset[i]; k < nbrOffset[i + 1]; ++k) {
+        const double mi = mass[i], mj = mass[nbr[k]];
+        const double mEff = mi * mj / (mi + mj);
+        pairMass[k] = pp ? mEff : std::sqrt(mEff);
+      }
   }
 
   void buildSlab(int s, double skin) {
@@ -358,7 +376,7 @@ struct Simulation::Impl {
     } else {
       kn = params.contact.kn_Npm;
       kt = params.contact.kt_Npm;
-      const double sm = std::sqrt(m);
+      const double sm = sqrtMass[i];
       etaN = etaNCoef * sm;
       etaT = etaTCoef * sm;
     }
@@ -447,7 +465,6 @@ struct Simulation::Impl {
       const double xi = pr[4 * i], yi = pr[4 * i + 1], zi = pr[4 * i + 2], ri = pr[4 * i + 3];
       const double vxi = vel[3 * i], vyi = vel[3 * i + 1], vzi = vel[3 * i + 2];
       const double wxi = omg[3 * i], wyi = omg[3 * i + 1], wzi = omg[3 * i + 2];
-      const double mi = mass[i];
       double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
       for (std::int32_t k = nbrOffset[i]; k < nbrOffset[i + 1]; ++k) {
         const std::int32_t j = nbr[k];
@@ -477,10 +494,9 @@ struct Simulation::Impl {
         const double vry = vyi - vel[3 * j + 1] - (sz * nx - sx * nz);
         const double vrz = vzi - vel[3 * j + 2] - (sx * ny - sy * nx);
         const double vn = vrx * nx + vry * ny + vrz * nz;
-        const double mj = mass[j];
-        const double mEff = mi * mj / (mi + mj);
         double kn, kt, etaN, etaT;
         if constexpr (PerPair) {
+          const double mEff = pairMass[k];
           kn = knPerMass * mEff;
           kt = ktOverKn * kn;
           etaN = etaNPerMass * mEff;
@@ -488,7 +504,7 @@ struct Simulation::Impl {
         } else {
           kn = knFixed;
           kt = ktFixed;
-          const double sm = std::sqrt(mEff);
+          const double sm = pairMass[k];  // sqrt(mi mj / (mi + mj))
           etaN = etaNCoef * sm;  // Table 1, m = mi mj / (mi + mj)
           etaT = etaTCoef * sm;  // Table 1, m = (2/7) mi mj / (mi + mj)
         }
@@ -797,6 +813,7 @@ std::int64_t Simulation::addParticle(const Eigen::Vector3d& position, double rad
   if (s.recordWall) s.wallRecord.insert(s.wallRecord.end(), 9, 0.0);
   s.mass.push_back(m);
   s.invMass.push_back(1.0 / m);
+  s.sqrtMass.push_back(std::sqrt(m));
   s.invInertia.push_back(1.0 / (0.4 * m * radius_m * radius_m));  // I = 2/5 m r^2
   s.species.push_back(species);
   s.idOf.push_back(id);
@@ -942,6 +959,9 @@ void Simulation::restore(const std::vector<std::uint8_t>& bytes) {
                                                      t.hist.size() != 3 * t.nbr.size() ||
                                                      static_cast<int>(t.slabBegin.size()) != t.gridNx + 1)))
     throw std::invalid_argument("checkpoint: inconsistent sizes");
+  t.sqrtMass.resize(np);
+  for (std::size_t i = 0; i < np; ++i) t.sqrtMass[i] = std::sqrt(t.mass[i]);
+  if (t.listValid) t.computePairMass();
   t.indexOf.assign(np, 0);
   for (std::size_t i = 0; i < np; ++i) t.indexOf.at(t.idOf[i]) = static_cast<std::int32_t>(i);
   if (t.recordWall) t.wallRecord.assign(9 * np, 0.0);
@@ -953,7 +973,7 @@ std::size_t Simulation::memoryBytes() const {
   const Impl& s = *impl_;
   auto b = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
   std::size_t total = b(s.pr) + b(s.vel) + b(s.omg) + b(s.frc) + b(s.trq) + b(s.mass) +
-                      b(s.invMass) + b(s.invInertia) + b(s.species) + b(s.idOf) + b(s.indexOf) +
+                      b(s.invMass) + b(s.invInertia) + b(s.sqrtMass) + b(s.pairMass) + b(s.species) + b(s.idOf) + b(s.indexOf) +
                       b(s.x0) + b(s.wallXi) + b(s.nbrOffset) + b(s.nbr) + b(s.hist) +
                       b(s.slabBegin) + b(s.cellOf) + b(s.cellStart) + b(s.perm) +
                       b(s.histMapOffset) + b(s.histMapPartner) + b(s.histMapXi) + b(s.scratchD) +
