@@ -363,7 +363,9 @@ Calibration calibrateSpots(const GrayImage& gray, const DrumCircle& drum, int x0
                              " px, less than 2x apart); choose a window with both bead sizes "
                              "or give --big-area");
   }
-  cal.options.bigMinArea_px = static_cast<int>(std::lround(std::exp(logArea[split])));
+  // The boundary: the midpoint of the two cluster means in log(area) (their geometric mean).
+  cal.options.bigMinArea_px =
+      static_cast<int>(std::ceil(std::sqrt(cal.smallMeanArea_px * cal.bigMeanArea_px)));
   const double medianSmall = std::exp(logArea[split / 2]);
   cal.options.smallMinArea_px = std::max(1, static_cast<int>(std::lround(medianSmall / 4.0)));
   if (cal.options.bigMinArea_px <= cal.options.smallMinArea_px) {

@@ -85,7 +85,8 @@ std::vector<Detection> detectBrightSpots(const GrayImage& gray, const DrumCircle
 //     histogram (dark gaps / bead bodies / highlights), inside the drum mask;
 //   big/small boundary: bright areas at that threshold, a two-cluster Otsu split of their
 //     log(area) (the two sizes differ by a factor, ~4 in the paper); bigMinArea_px = the
-//     smallest area of the upper cluster; smallMinArea_px = max(1, round(median small / 4)).
+//     geometric mean of the two clusters' geometric-mean areas, rounded up (the midpoint in
+//     log(area)); smallMinArea_px = max(1, round(median small area / 4)).
 // Throws std::invalid_argument when the window leaves the picture, and std::runtime_error when
 // the window holds fewer than 8 bright areas or only one size (cluster means less than 2x
 // apart), saying so.

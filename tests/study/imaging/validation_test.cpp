@@ -85,17 +85,17 @@ TEST(PhotoValidation, NoiseAndUnevenLightDegradeGracefully) {
   EXPECT_LT(moderate.indexError, 0.015);
 
   // Harsh: the bottom of the drum gets ~0.37 of the light at its centre, so the dimmest
-  // highlights fall below the threshold and shrink: big beads are lost or read as small (the
+  // highlights shrink or fall below the threshold: big beads are lost or read as small (the
   // paper: "the errors ... mainly come from non-uniform illumination"). Bounds = measured
-  // values less a margin, to catch regressions.
+  // values (0.917, 0.969, 0.0048) less a margin, to catch regressions.
   o.photo.noiseSigma = 20;
   o.photo.illuminationGradient = 0.8;
   o.photo.vignette = 0.4;
   const imaging::PhotoValidation harsh = run(o);
   print("noise 20, gradient 0.8, vignette 0.4", harsh);
-  EXPECT_GE(harsh.whole.bigRecognition(), 0.5);     // measured 0.63
-  EXPECT_GE(harsh.whole.smallRecognition(), 0.9);   // measured 0.97
-  EXPECT_LT(harsh.indexError, 0.04);                // measured 0.020
+  EXPECT_GE(harsh.whole.bigRecognition(), 0.85);
+  EXPECT_GE(harsh.whole.smallRecognition(), 0.93);
+  EXPECT_LT(harsh.indexError, 0.015);
   EXPECT_LT(harsh.whole.bigRecognition(), moderate.whole.bigRecognition());
 
   // Noise alone (the highlights saturate, the bodies stay far below the threshold): robust,

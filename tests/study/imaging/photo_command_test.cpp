@@ -1,0 +1,172 @@
+// `drumseg photo` (study/imaging/photo_command): outputs on a render of a known bed, the drum
+// found from the rim, calibration from a window, and the errors for unreadable, empty and
+// wrong-sized images, a drum circle outside the image and bad option values.
+#include "study/imaging/photo_command.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include "render/image_io.h"
+#include "render/photo.h"
+#include "study/imaging/bright_spots.h"
+#include "tests/study/imaging/test_beds.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace drumseg;
+
+fs::path scratch() {
+  struct Dir {
+    fs::path path = fs::temp_directory_path() / ("drumseg_photo_cmd_" + std::to_string(::getpid()));
+    Dir() { fs::create_directories(path); }
+    ~Dir() {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  };
+  static const Dir dir;
+  return dir.path;
+}
+
+std::vector<std::string> lines(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> out;
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  for (std::string item; std::getline(ss, item, ',');) out.push_back(item);
+  return out;
+}
+
+std::string errorOf(const std::vector<std::string>& args) {
+  try {
+    imaging::photoCommand(args);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(nothing thrown)";
+}
+
+// A 100 mm drum at 960x600: the same 5.76 px/mm as the paper's 200 mm drum at 1920x1200.
+const fs::path& photoFile() {
+  static const fs::path file = [] {
+    imaging::testing::TestBedOptions bo;
+    bo.drumRadius_m = 0.05;
+    bo.frontAttempts = 100000;
+    bo.backAttempts = 15000;
+    const auto bed = imaging::testing::makeTestBed(bo);
+    std::vector<double> radius;
+    for (double d : bed.diameter_m) radius.push_back(0.5 * d);
+    render::PhotoOptions o;
+    o.width_px = 960;
+    o.height_px = 600;
+    const render::Image photo =
+        render::renderPhoto(bed.position_m, radius, bed.isSmall, 0.05, 0.005, o);
+    const fs::path f = scratch() / "bed.png";
+    render::writePng(photo, f);
+    return f;
+  }();
+  return file;
+}
+
+TEST(PhotoCommand, WritesDetectionsIndexAndAnnotatedPicture) {
+  const fs::path out = scratch() / "given";
+  ASSERT_EQ(imaging::photoCommand({photoFile().string(), "--drum", "480,300,288",
+                                   "--drum-radius-m", "0.05", "--out", out.string()}),
+            0);
+  const auto det = lines(out / "bed_detections.csv");
+  ASSERT_GT(det.size(), 1000u);
+  EXPECT_EQ(det[0], "x_px,y_px,class,area_px,peak_gray");
+  // The same numbers as calling the library directly.
+  const imaging::GrayImage gray = imaging::toGray(render::readImage(photoFile()));
+  const imaging::DrumCircle drum{480, 300, 288};
+  const auto direct = imaging::detectBrightSpots(gray, drum, {});
+  EXPECT_EQ(det.size(), direct.size() + 1);
+  imaging::ImageMixingOptions mo;
+  mo.drumRadius_m = 0.05;
+  const auto index = imaging::imageMixingIndex(direct, drum, mo);
+  const auto row = lines(out / "bed_index.csv");
+  ASSERT_EQ(row.size(), 2u);
+  const auto header = split(row[0]), values = split(row[1]);
+  ASSERT_EQ(header.size(), values.size());
+  EXPECT_EQ(header[11], "weighted_lacey");
+  EXPECT_NEAR(std::stod(values[11]), index.weightedLacey, 1e-8);
+  EXPECT_EQ(std::stoi(values[14]), index.cellsUsed);
+  const render::Image annotated = render::readImage(out / "bed_annotated.png");
+  EXPECT_EQ(annotated.width, 960);
+  EXPECT_EQ(annotated.height, 600);
+  EXPECT_EQ(lines(out / "photo_summary.csv").size(), 2u);
+}
+
+TEST(PhotoCommand, FindsTheDrumAndCalibrates) {
+  const fs::path out = scratch() / "auto";
+  // Window 25 mm below the centre: on the bed.
+  ASSERT_EQ(imaging::photoCommand({photoFile().string(), "--drum-radius-m", "0.05",
+                                   "--calibrate", "405,369,150", "--out", out.string()}),
+            0);
+  const auto values = split(lines(out / "bed_index.csv").at(1));
+  EXPECT_NEAR(std::stod(values[3]), 480.0, 1.0);  // drum_cx_px
+  EXPECT_NEAR(std::stod(values[4]), 300.0, 1.0);
+  EXPECT_NEAR(std::stod(values[5]), 288.0, 2.9);  // 1% of the radius
+  const int threshold = std::stoi(values[6]);
+  EXPECT_GT(threshold, 172);
+  EXPECT_LT(threshold, 250);
+}
+
+TEST(PhotoCommand, ClearErrors) {
+  const fs::path dir = scratch();
+  // Unreadable: missing file, an empty file, a text file.
+  std::string msg = errorOf({(dir / "missing.png").string(), "--drum", "480,300,288"});
+  EXPECT_NE(msg.find("missing.png"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("no such file"), std::string::npos) << msg;
+  { std::ofstream(dir / "empty.png"); }
+  msg = errorOf({(dir / "empty.png").string(), "--drum", "480,300,288"});
+  EXPECT_NE(msg.find("empty.png"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("empty file"), std::string::npos) << msg;
+  { std::ofstream(dir / "text.jpg") << "not a picture"; }
+  msg = errorOf({(dir / "text.jpg").string()});
+  EXPECT_NE(msg.find("not an image"), std::string::npos) << msg;
+
+  // Wrong size: a second image of another size under one --drum.
+  render::writePng(render::Image(400, 300, 3, 20), dir / "small.png");
+  msg = errorOf({photoFile().string(), (dir / "small.png").string(), "--drum", "480,300,288",
+                 "--drum-radius-m", "0.05", "--out", (dir / "o1").string()});
+  EXPECT_NE(msg.find("small.png: image is 400x300 px but"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("960x600"), std::string::npos) << msg;
+
+  // A drum circle outside the image.
+  msg = errorOf({photoFile().string(), "--drum", "480,300,400", "--out", (dir / "o2").string()});
+  EXPECT_NE(msg.find("bed.png"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("radius 400 px) is outside the 960x600 px image"), std::string::npos)
+      << msg;
+  // No rim to find in a flat picture.
+  msg = errorOf({(dir / "small.png").string(), "--out", (dir / "o3").string()});
+  EXPECT_NE(msg.find("cannot find the drum rim"), std::string::npos) << msg;
+
+  // Bad option values.
+  EXPECT_NE(errorOf({photoFile().string(), "--threshold", "300"}).find("--threshold: 300"),
+            std::string::npos);
+  EXPECT_NE(errorOf({photoFile().string(), "--drum", "1,2"}).find("needs 3"), std::string::npos);
+  EXPECT_NE(errorOf({photoFile().string(), "--big-area", "4", "--small-area", "6"})
+                .find("need 1 <= small < big"),
+            std::string::npos);
+  EXPECT_NE(errorOf({photoFile().string(), "--calibrate", "900,500,150", "--drum",
+                     "480,300,288", "--out", (dir / "o4").string()})
+                .find("--calibrate window (900, 500, size 150) leaves the 960x600 px image"),
+            std::string::npos);
+  EXPECT_NE(errorOf({photoFile().string(), "--bogus", "1"}).find("unknown option '--bogus'"),
+            std::string::npos);
+  EXPECT_NE(errorOf({}).find("no IMAGE given"), std::string::npos);
+  EXPECT_EQ(imaging::photoCommand({"--help"}), 0);
+}
+
+}  // namespace
