@@ -438,8 +438,12 @@ render::Image annotate(const render::Image& image, std::span<const Detection> de
   for (const Detection& d : detections) {
     if (d.beadClass == BeadClass::Big) {
       ring(d.x_px, d.y_px, ringBig_px, 0, 230, 255);
-    } else {
+    } else if (ringSmall_px > 0) {
       ring(d.x_px, d.y_px, ringSmall_px, 255, 40, 40);
+    } else {  // a red plus over the highlight: small beads are too dense for rings
+      for (auto [dx, dy] : {std::pair{0, 0}, {1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+        plot(d.x_px + dx, d.y_px + dy, 255, 40, 40);
+      }
     }
   }
   return out;

@@ -113,10 +113,10 @@ analysis::MixingResult imageMixingIndex(std::span<const Detection> detections,
                                         const DrumCircle& drum, const ImageMixingOptions& options);
 
 // Annotated copy of `image` (RGB): detections marked by class colour, big beads with a cyan
-// ring of radius ringBig_px, small beads with a red ring of radius ringSmall_px, and the drum
-// circle in green.
+// ring of radius ringBig_px, small beads with a red ring of radius ringSmall_px (<= 0: a red
+// 5-pixel plus on the highlight, readable where small beads are dense), the drum circle green.
 render::Image annotate(const render::Image& image, std::span<const Detection> detections,
                        const DrumCircle& drum, double ringBig_px = 6.0,
-                       double ringSmall_px = 3.5);
+                       double ringSmall_px = 0.0);
 
 }  // namespace drumseg::imaging

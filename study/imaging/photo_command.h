@@ -9,7 +9,8 @@
 //   <stem>_detections.csv  x_px,y_px,class,area_px,peak_gray (class big|small)
 //   <stem>_index.csv       the weighted Lacey index and classical Lacey index with the counts,
 //                          thresholds and drum circle used
-//   <stem>_annotated.png   the photo with big beads ringed cyan, small red, the drum green
+//   <stem>_annotated.png   the photo with big beads ringed cyan, small marked red, the drum
+//                          circle green
 // and one row per image in DIR/photo_summary.csv; prints one line per image.
 // Without --drum the drum is found from its rim (imaging::detectDrum). With --calibrate the
 // brightness threshold and area boundaries come from that window of each image
