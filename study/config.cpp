@@ -608,7 +608,10 @@ RunSpec resolve(const std::map<std::string, Parsed>& values, FileKind kind, cons
       const KeyDef* d = keyForEngineField(e.field());
       if (d) {
         std::string shown = values.count(d->key) ? values.at(d->key).written : d->get(r);
-        pr.add(at(d->key).str() + ": key '" + d->key + "' = " + shown + ": " + e.what());
+        // ParameterError::what() is "field: message"; the key already names the field.
+        std::string msg = e.what();
+        if (msg.compare(0, e.field().size() + 2, e.field() + ": ") == 0) msg = msg.substr(e.field().size() + 2);
+        pr.add(at(d->key).str() + ": key '" + d->key + "' = " + shown + ": " + msg);
       } else {
         pr.add(file + ": " + e.what());
       }

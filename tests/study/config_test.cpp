@@ -1,0 +1,291 @@
+// Study files: validation messages (file:line: key = value: range), matrix expansion, ids.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#include "study/config.h"
+#include "test_util.h"
+
+namespace drumseg::study {
+namespace {
+
+using testing::ScratchDir;
+using testing::writeText;
+
+// A small valid study; line numbers below refer to this text (line 1 = "study: t").
+const char* kStudy =
+    "study: t\n"                                   // 1
+    "drum:\n"                                      // 2
+    "  radius_m: 0.02\n"                           // 3
+    "  length_m: 0.004\n"                          // 4
+    "  froude_reference_radius_m: 0.1\n"           // 5
+    "fill:\n"                                      // 6
+    "  seed: 7\n"                                  // 7
+    "run:\n"                                       // 8
+    "  revolutions: 2\n"                           // 9
+    "  frames_per_revolution: 10\n"                // 10
+    "analysis:\n"                                  // 11
+    "  cell_size_m: 0.004\n"                       // 12
+    "matrix:\n"                                    // 13
+    "  drum.paper_rpm: [4, 8, 56]\n"               // 14
+    "  fill.volume_ratio: [1, 1/3]\n";             // 15
+
+std::string errorOf(const std::string& path) {
+  try {
+    loadStudy(path);
+  } catch (const StudyError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Replaces the first occurrence of `from` in kStudy.
+std::string edited(const std::string& from, const std::string& to) {
+  std::string s = kStudy;
+  auto pos = s.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  return s.replace(pos, from.size(), to);
+}
+
+TEST(StudyConfig, TypoedKeyNamesFileLineAndSuggestion) {
+  ScratchDir d("typo");
+  const std::string f = d.file("s.yaml");
+  writeText(f, edited("  length_m: 0.004\n", "  lenght_m: 0.004\n"));
+  const std::string e = errorOf(f);
+  EXPECT_NE(e.find(f + ":4: unknown key 'drum.lenght_m' (did you mean 'drum.length_m'?)"), std::string::npos) << e;
+}
+
+TEST(StudyConfig, NegativeRpmNamesKeyValueAndRange) {
+  ScratchDir d("negrpm");
+  const std::string f = d.file("s.yaml");
+  writeText(f, edited("  drum.paper_rpm: [4, 8, 56]\n", "  drum.paper_rpm: [4, -8, 56]\n"));
+  const std::string e = errorOf(f);
+  EXPECT_NE(e.find(f + ":14: key 'drum.paper_rpm' = -8: allowed range (0, 1000]"), std::string::npos) << e;
+}
+
+TEST(StudyConfig, BaseRpmNegativeAndVolumeRatioZero) {
+  ScratchDir d("zero");
+  const std::string f = d.file("s.yaml");
+  std::string s = edited("  drum.paper_rpm: [4, 8, 56]\n  fill.volume_ratio: [1, 1/3]\n", "  integration.threads: [1]\n");
+  s = s.replace(s.find("  seed: 7\n"), 10, "  seed: 7\n  volume_ratio: 0\n");
+  s = s.replace(s.find("  froude_reference_radius_m: 0.1\n"), 33, "  rpm: -2\n");
+  writeText(f, s);
+  const std::string e = errorOf(f);
+  // Both problems at once, each with its line.
+  EXPECT_NE(e.find(f + ":5: key 'drum.rpm' = -2: allowed range (0, 1000]"), std::string::npos) << e;
+  EXPECT_NE(e.find(f + ":8: key 'fill.volume_ratio' = 0: allowed range (0, 1000]"), std::string::npos) << e;
+}
+
+TEST(StudyConfig, WrongTypesAreRefused) {
+  ScratchDir d("types");
+  const std::string f = d.file("s.yaml");
+  writeText(f, edited("  frames_per_revolution: 10\n", "  frames_per_revolution: ten\n"));
+  EXPECT_NE(errorOf(f).find(f + ":10: key 'run.frames_per_revolution' = ten: expected an integer, allowed range [1, 10000]"),
+            std::string::npos)
+      << errorOf(f);
+  writeText(f, edited("  frames_per_revolution: 10\n", "  frames_per_revolution: 2.5\n"));
+  EXPECT_NE(errorOf(f).find("expected an integer"), std::string::npos);
+  writeText(f, edited("  radius_m: 0.02\n", "  radius_m: [0.02, 0.03]\n"));
+  EXPECT_NE(errorOf(f).find(f + ":3: key 'drum.radius_m' = (a list): expected a single value"), std::string::npos)
+      << errorOf(f);
+  writeText(f, edited("  cell_size_m: 0.004\n", "  cell_size_m: 0.004\n  surface_rule: everywhere\n"));
+  EXPECT_NE(errorOf(f).find(f + ":13: key 'analysis.surface_rule' = everywhere: allowed values: one of touching_front, front_slab"),
+            std::string::npos)
+      << errorOf(f);
+}
+
+TEST(StudyConfig, MatrixProblemsAreRefused) {
+  ScratchDir d("matrix");
+  const std::string f = d.file("s.yaml");
+  writeText(f, edited("  fill.volume_ratio: [1, 1/3]\n", "  fill.volume_ration: [1, 1/3]\n"));
+  EXPECT_NE(errorOf(f).find(f + ":15: matrix key 'fill.volume_ration': unknown key (did you mean 'fill.volume_ratio'?)"),
+            std::string::npos)
+      << errorOf(f);
+  writeText(f, edited("  fill.volume_ratio: [1, 1/3]\n", "  fill.volume_ratio: 1\n"));
+  EXPECT_NE(errorOf(f).find("expected a non-empty list"), std::string::npos);
+  writeText(f, edited("  seed: 7\n", "  seed: 7\n  volume_ratio: 1\n"));
+  EXPECT_NE(errorOf(f).find("matrix key 'fill.volume_ratio' is also set in the base"), std::string::npos) << errorOf(f);
+  writeText(f, edited("[1, 1/3]", "[1, 1.0]"));
+  EXPECT_NE(errorOf(f).find("listed twice"), std::string::npos) << errorOf(f);
+}
+
+TEST(StudyConfig, EngineParameterErrorMapsBackToTheLine) {
+  ScratchDir d("engine");
+  const std::string f = d.file("s.yaml");
+  // dt far above a tenth of the smallest collision period: only the engine knows that rule.
+  writeText(f, edited("  seed: 7\n", "  seed: 7\nintegration:\n  dt_s: 0.005\n"));
+  const std::string e = errorOf(f);
+  EXPECT_NE(e.find(f + ":9: key 'integration.dt_s' = 0.005: "), std::string::npos) << e;
+}
+
+TEST(StudyConfig, MissingFilesAreRefused) {
+  ScratchDir d("missing");
+  EXPECT_NE(errorOf(d.file("nope.yaml")).find("nope.yaml: file not found"), std::string::npos);
+  const std::string f = d.file("s.yaml");
+  writeText(f, std::string("extends: base.yaml\n") + kStudy);
+  EXPECT_NE(errorOf(f).find(f + ":1: key 'extends' = base.yaml: file not found"), std::string::npos) << errorOf(f);
+}
+
+TEST(StudyConfig, MatrixExpandsWithFroudeScaling) {
+  ScratchDir d("expand");
+  const std::string f = d.file("s.yaml");
+  writeText(f, kStudy);
+  StudySpec st = loadStudy(f);
+  ASSERT_EQ(st.runs.size(), 6u);
+  EXPECT_EQ(st.name, "t");
+  EXPECT_EQ(st.beds().size(), 2u);  // one bed per volume ratio
+  const double paper[3] = {4, 8, 56};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 2; ++j) {
+      const RunSpec& r = st.runs[2 * i + j];
+      EXPECT_EQ(r.paperRpm, paper[i]);
+      // rpm = paper_rpm * sqrt(R_ref / R) keeps Fr = R omega^2 / g of the 0.1 m drum.
+      EXPECT_NEAR(r.sim.drum.rpm, paper[i] * std::sqrt(0.1 / 0.02), 1e-12);
+      const double wRef = paper[i] * 2 * std::numbers::pi / 60;
+      EXPECT_NEAR(r.froudeNumber(), 0.1 * wRef * wRef / 9.81, 1e-12);
+      EXPECT_EQ(r.fill.volumeRatio, j == 0 ? 1.0 : 1.0 / 3.0);  // 1/3 read exactly
+      EXPECT_EQ(r.fill.seed, 7u);
+      EXPECT_EQ(r.run.framesPerRevolution, 10);
+      EXPECT_DOUBLE_EQ(r.analysisNumber("cell_size_m"), 0.004);
+      EXPECT_EQ(r.analysisText("surface_rule"), "touching_front");  // default
+      // Defaults are the paper's (Table 2).
+      EXPECT_EQ(r.sim.integration.dt_s, 2e-5);
+      EXPECT_EQ(r.sim.material.restitution, 0.9);
+      EXPECT_EQ(r.sim.material.muCylinder, 0.9);
+    }
+  EXPECT_EQ(st.runs[1].label, "paper_rpm=4 volume_ratio=1/3");
+  EXPECT_EQ(st.runs[0].bedId, st.runs[2].bedId);
+  EXPECT_NE(st.runs[0].bedId, st.runs[1].bedId);
+  EXPECT_EQ(st.runs[5].id.rfind("paper_rpm56-volume_ratio1_3-", 0), 0u) << st.runs[5].id;
+}
+
+TEST(StudyConfig, KtFollowsKnUnlessGiven) {
+  ScratchDir d("kt");
+  const std::string f = d.file("s.yaml");
+  writeText(f, edited("  seed: 7\n", "  seed: 7\ncontact:\n  kn_Npm: 56\n"));
+  EXPECT_NEAR(loadStudy(f).runs[0].sim.contact.kt_Npm, 16.0, 1e-12);  // 2/7 * 56
+  writeText(f, edited("  seed: 7\n", "  seed: 7\ncontact:\n  kn_Npm: 56\n  kt_Npm: 10\n"));
+  EXPECT_EQ(loadStudy(f).runs[0].sim.contact.kt_Npm, 10.0);
+}
+
+TEST(StudyConfig, IdsAreStableAndChangeOnlyWhereTheValuesChange) {
+  ScratchDir d("ids");
+  const std::string f = d.file("s.yaml");
+  writeText(f, kStudy);
+  const StudySpec a = loadStudy(f), b = loadStudy(f);
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < a.runs.size(); ++i) {
+    EXPECT_EQ(a.runs[i].id, b.runs[i].id);
+    EXPECT_EQ(a.runs[i].bedId, b.runs[i].bedId);
+    ids.insert(a.runs[i].id);
+  }
+  EXPECT_EQ(ids.size(), a.runs.size());
+
+  // One matrix value edited: only the two runs at that speed change; beds stay.
+  writeText(f, edited("[4, 8, 56]", "[4, 9, 56]"));
+  const StudySpec c = loadStudy(f);
+  for (std::size_t i = 0; i < a.runs.size(); ++i) {
+    EXPECT_EQ(a.runs[i].id == c.runs[i].id, i / 2 != 1) << i;
+    EXPECT_EQ(a.runs[i].bedId, c.runs[i].bedId);
+  }
+  // Analysis settings change no run id.
+  writeText(f, edited("  cell_size_m: 0.004\n", "  cell_size_m: 0.005\n"));
+  const StudySpec e = loadStudy(f);
+  for (std::size_t i = 0; i < a.runs.size(); ++i) {
+    EXPECT_EQ(a.runs[i].id, e.runs[i].id);
+    EXPECT_NE(canonicalAnalysisText(a.runs[i]), canonicalAnalysisText(e.runs[i]));
+  }
+  // A run setting changes every run id but no bed id; a bed setting changes both.
+  writeText(f, edited("  revolutions: 2\n", "  revolutions: 3\n"));
+  const StudySpec g = loadStudy(f);
+  writeText(f, edited("  seed: 7\n", "  seed: 8\n"));
+  const StudySpec h = loadStudy(f);
+  for (std::size_t i = 0; i < a.runs.size(); ++i) {
+    EXPECT_NE(a.runs[i].id, g.runs[i].id);
+    EXPECT_EQ(a.runs[i].bedId, g.runs[i].bedId);
+    EXPECT_NE(a.runs[i].id, h.runs[i].id);
+    EXPECT_NE(a.runs[i].bedId, h.runs[i].bedId);
+  }
+}
+
+TEST(StudyConfig, ResolvedFilesReadBackAndRefuseEdits) {
+  ScratchDir d("resolved");
+  const std::string f = d.file("s.yaml");
+  writeText(f, kStudy);
+  const StudySpec st = loadStudy(f);
+  const RunSpec& r = st.runs[3];
+  const std::string params = d.file("runs/x/params.yaml");
+  writeText(params, canonicalRunText(r));
+  writeText(d.file("runs/x/analysis.yaml"), canonicalAnalysisText(r));
+  const RunSpec back = loadRunFile(params);
+  EXPECT_EQ(back.id, r.id);
+  EXPECT_EQ(back.bedId, r.bedId);
+  EXPECT_EQ(back.sim.drum.rpm, r.sim.drum.rpm);  // bitwise: shortest round-trip text
+  EXPECT_EQ(back.fill.volumeRatio, r.fill.volumeRatio);
+  EXPECT_EQ(back.label, r.label);
+  EXPECT_DOUBLE_EQ(back.analysisNumber("cell_size_m"), 0.004);
+  EXPECT_EQ(canonicalRunText(back).substr(canonicalRunText(back).find("\nstudy:")),
+            canonicalRunText(r).substr(canonicalRunText(r).find("\nstudy:")));
+  const std::string bed = d.file("beds/b.yaml");
+  writeText(bed, canonicalBedText(r));
+  EXPECT_EQ(loadBedFile(bed).bedId, r.bedId);
+  EXPECT_EQ(loadBedFile(bed).sim.drum.rpm, 0.0);
+
+  std::string text = canonicalRunText(r);
+  text.replace(text.find("  revolutions: 2"), 16, "  revolutions: 5");
+  writeText(params, text);
+  try {
+    loadRunFile(params);
+    FAIL() << "an edited params.yaml was accepted";
+  } catch (const StudyError& e) {
+    EXPECT_NE(std::string(e.what()).find("does not match the parameters"), std::string::npos) << e.what();
+  }
+}
+
+TEST(StudyConfig, ShippedStudiesAreValid) {
+  for (const char* name : {"ci", "reduced", "paper"}) {
+    const std::string path = std::string(DRUMSEG_SOURCE_DIR) + "/studies/" + name + ".yaml";
+    StudySpec st;
+    ASSERT_NO_THROW(st = loadStudy(path)) << path;
+    EXPECT_EQ(st.name, name);
+    bool slow = false, fast = false;
+    std::set<double> ratios;
+    for (const auto& r : st.runs) {
+      slow |= r.paperRpm <= 8;
+      fast |= r.paperRpm >= 56;
+      ratios.insert(r.fill.volumeRatio);
+    }
+    EXPECT_TRUE(slow && fast) << name;
+    EXPECT_GE(ratios.size(), 2u) << name;
+    if (std::string(name) != "ci") {
+      EXPECT_EQ(st.runs.size(), 21u) << name;  // 7 speeds x 3 ratios
+      EXPECT_EQ(st.beds().size(), 3u) << name;
+    }
+  }
+  // Table 2 exactly.
+  const StudySpec p = loadStudy(std::string(DRUMSEG_SOURCE_DIR) + "/studies/paper.yaml");
+  std::set<double> rpms;
+  for (const auto& r : p.runs) {
+    rpms.insert(r.sim.drum.rpm);
+    EXPECT_EQ(r.sim.drum.radius_m, 0.1);
+    EXPECT_EQ(r.sim.drum.length_m, 0.01);
+    EXPECT_EQ(r.sim.big.dMin_m, 1.6e-3);
+    EXPECT_EQ(r.sim.big.dMax_m, 2.0e-3);
+    EXPECT_EQ(r.sim.small.dMin_m, 0.8e-3);
+    EXPECT_EQ(r.sim.small.dMax_m, 0.9e-3);
+    EXPECT_EQ(r.sim.material.density_kgpm3, 2500.0);
+    EXPECT_EQ(r.sim.material.restitution, 0.9);
+    EXPECT_EQ(r.sim.material.muParticle, 0.4);
+    EXPECT_EQ(r.sim.material.muCylinder, 0.9);
+    EXPECT_EQ(r.sim.material.muFaceplate, 0.4);
+    EXPECT_EQ(r.fill.fillFraction, 0.5);
+    EXPECT_EQ(r.sim.integration.dt_s, 2e-5);
+    EXPECT_GE(r.run.revolutions, 10.0);
+  }
+  EXPECT_EQ(rpms, (std::set<double>{2, 4, 8, 16, 32, 56, 80}));
+}
+
+}  // namespace
+}  // namespace drumseg::study
