@@ -6,7 +6,11 @@
 #include <vector>
 
 #include "engine/params.h"
+#include "study/analyze.h"
+#include "study/bench_command.h"
 #include "study/config.h"
+#include "study/figures.h"
+#include "study/imaging/photo_command.h"
 #include "study/plan.h"
 #include "study/runner.h"
 
@@ -96,6 +100,18 @@ const Command kCommands[] = {
     {"bed", "bed DIR/beds/<bedId>.yaml", "fill and settle one bed (called by study.mk)", cmdBed},
     {"run", "run DIR/runs/<id>/params.yaml", "run or resume one run (called by study.mk)", cmdRun},
     {"status", "status STUDY.yaml [--out DIR]", "table of runs: pending, running (%, ETA), done, failed", cmdStatus},
+    {"analyze", "analyze RUN.h5 [--out DIR] [--cell-size-m X] [--min-occupancy N]",
+     "mixing indices, repose angle, fields, radial segregation and petals of any run.h5",
+     analyzeCommand},
+    {"figures", "figures STUDY.yaml [--out DIR]",
+     "the paper's figure set, summary.csv, paper_comparison.md and figures/index.html", figuresCommand},
+    {"photo", "photo IMAGE... [--drum cx,cy,r_px] [--calibrate x,y] [--out DIR]",
+     "the paper's bright-spot image analysis of drum photos (drumseg photo --help)",
+     drumseg::imaging::photoCommand},
+    {"animate", "animate RUN.h5 [--out DIR] [--fps N] [--every K]",
+     "PNG sequence of a run's front view (and an MP4 when ffmpeg is installed)", animateCommand},
+    {"bench", "bench [--steps N] [--cache FILE] [--threads 1,2]",
+     "engine speed on the standard drum: particle-steps/s on 1 thread and all cores", benchCommand},
     {"keys", "keys", "every study-file key with its type, range and default", cmdKeys},
 };
 

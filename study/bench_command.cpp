@@ -1,0 +1,103 @@
+#include "study/bench_command.h"
+
+#include <omp.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <sstream>
+#include <stdexcept>
+
+#include "engine/benchmark.h"
+#include "study/text_file.h"
+
+namespace drumseg::study {
+namespace fs = std::filesystem;
+
+namespace {
+
+// The settled bed depends on these settings only; the cache file starts with them.
+std::string bedKey(const BenchSettings& s) {
+  std::ostringstream k;
+  k.precision(17);
+  k << "drumseg-bench-bed v1 D=" << s.drumDiameter_m << " L=" << s.drumLength_m
+    << " ratio=" << s.volumeRatio << " phi=" << s.packingFraction << " dt=" << s.dt_s
+    << " kn=" << s.kn_Npm << " seed=" << s.seed << " settle=" << s.maxSettleTime_s << "\n";
+  return k.str();
+}
+
+std::vector<std::uint8_t> loadOrSettle(const BenchSettings& s, const std::string& cache) {
+  const std::string key = bedKey(s);
+  if (!cache.empty() && fs::exists(cache)) {
+    std::ifstream in(cache, std::ios::binary);
+    std::string head;
+    std::getline(in, head);
+    if (head + "\n" == key) {
+      std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                      std::istreambuf_iterator<char>());
+      std::cout << "bench: settled bed from " << cache << "\n";
+      return bytes;
+    }
+    std::cout << "bench: " << cache << " is for other settings, settling again\n";
+  }
+  std::cout << "bench: filling and settling the bench drum (once; cached in "
+            << (cache.empty() ? "nothing" : cache) << ")\n";
+  auto bytes = settleBenchBed(s, 0, [](const std::string& line) {
+    std::cout << "bench: " << line << "\n" << std::flush;
+  });
+  if (!cache.empty()) {
+    std::string text = key;
+    text.append(bytes.begin(), bytes.end());
+    writeTextAtomic(cache, text);
+  }
+  return bytes;
+}
+
+}  // namespace
+
+int benchCommand(const std::vector<std::string>& args) {
+  BenchSettings s;
+  std::string cache;
+  std::vector<int> threads = {1};
+  const int all = omp_get_max_threads();
+  if (all > 1) threads.push_back(all);
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw std::invalid_argument(args[i] + " needs a value");
+      return args[++i];
+    };
+    if (args[i] == "--steps") s.timedSteps = std::stoll(value());
+    else if (args[i] == "--warmup") s.warmupSteps = std::stoll(value());
+    else if (args[i] == "--cache") cache = value();
+    else if (args[i] == "--threads") {
+      threads.clear();
+      std::stringstream list(value());
+      for (std::string t; std::getline(list, t, ',');) threads.push_back(std::stoi(t));
+    } else {
+      throw std::invalid_argument("unknown option " + args[i] +
+                                  " (bench [--steps N] [--warmup N] [--cache FILE] "
+                                  "[--threads 1,2])");
+    }
+  }
+  if (s.timedSteps < 1) throw std::invalid_argument("--steps must be >= 1");
+  const auto bed = loadOrSettle(s, cache);
+  double first = 0;
+  for (int t : threads) {
+    const BenchResult r = runBenchmark(s, bed, t);
+    if (first == 0) first = r.particleSteps_per_s;
+    char line[320];
+    std::snprintf(line, sizeof line,
+                  "RESULT threads=%d particles=%zu psps=%.4g steps=%lld wall_s=%.3f "
+                  "rebuilds=%lld neighbours_per_particle=%.2f bytes_per_particle=%.0f "
+                  "speedup=%.2f",
+                  r.threads, r.particles, r.particleSteps_per_s,
+                  static_cast<long long>(r.steps), r.wall_s, static_cast<long long>(r.rebuilds),
+                  r.neighboursPerParticle, r.bytesPerParticle, r.particleSteps_per_s / first);
+    std::cout << line << "\n" << std::flush;
+  }
+  return 0;
+}
+
+}  // namespace drumseg::study
