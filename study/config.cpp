@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -631,6 +632,14 @@ void parseAll(const Flat& flat, std::map<std::string, Parsed>& out, Problems& pr
   }
 }
 
+// A value for labels and id prefixes: numbers to 6 significant digits ("0.333333").
+std::string shortValue(const Parsed& p) {
+  if (p.def->type != Type::Number) return p.value.text;
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", p.value.number);
+  return b;
+}
+
 void assignIds(RunSpec& r, const std::string& prefix, const std::string& bedPrefix) {
   r.id = (prefix.empty() ? std::string("run") : prefix) + "-" + runHash(r);
   r.bedId = (bedPrefix.empty() ? std::string("bed") : bedPrefix) + "-" + bedHash(r);
@@ -709,11 +718,13 @@ StudySpec loadStudy(const std::string& path) {
     for (std::size_t k = 0; k < matrix.size(); ++k) {
       const Parsed& p = matrix[k].second[idx[k]];
       values[matrix[k].first] = p;
-      point.emplace_back(matrix[k].first, p.written);
-      std::string tag = sanitize(lastComponent(matrix[k].first) + p.written);
+      point.emplace_back(matrix[k].first, p.value.text);
+      // Named by the value, not by how it was written: 1/3 and 0.3333333333333333 are one run.
+      const std::string shown = shortValue(p);
+      std::string tag = sanitize(lastComponent(matrix[k].first) + shown);
       prefix += (prefix.empty() ? "" : "-") + tag;
       if (p.def->scope == Scope::Bed) bedPrefix += (bedPrefix.empty() ? "" : "-") + tag;
-      label += (label.empty() ? "" : " ") + lastComponent(matrix[k].first) + "=" + p.written;
+      label += (label.empty() ? "" : " ") + lastComponent(matrix[k].first) + "=" + shown;
     }
     RunSpec r = resolve(values, FileKind::Study, path, pr);
     r.study = study.name;
@@ -738,7 +749,7 @@ StudySpec loadStudy(const std::string& path) {
 
 std::string canonicalRunText(const RunSpec& r) {
   std::ostringstream out;
-  out << "# drumseg run parameters, resolved by `drumseg plan` from " << r.sourceFile << ".\n"
+  out << "# drumseg run parameters, resolved by `drumseg plan` from study '" << r.study << "'.\n"
       << "# Do not edit: `drumseg run` refuses a file that no longer matches its run_id.\n"
       << "study: " << r.study << "\n"
       << "label: \"" << r.label << "\"\n"
@@ -751,7 +762,7 @@ std::string canonicalRunText(const RunSpec& r) {
 
 std::string canonicalBedText(const RunSpec& r) {
   std::ostringstream out;
-  out << "# drumseg bed parameters, resolved by `drumseg plan` from " << r.sourceFile << ".\n"
+  out << "# drumseg bed parameters, resolved by `drumseg plan` from study '" << r.study << "'.\n"
       << "# Do not edit: `drumseg bed` refuses a file that no longer matches its bed_id.\n"
       << "study: " << r.study << "\n"
       << "bed_id: " << r.bedId << "\n"

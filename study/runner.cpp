@@ -266,6 +266,9 @@ RunOutcome executeRun(const std::string& paramsPath, const RunOptions& options, 
   const fs::path h5Path = dir / "run.h5", journalPath = dir / "frames.journal", ckptPath = dir / "checkpoint.bin";
   RunLog log(dir / "log.txt", console);
   if (fs::exists(h5Path)) {
+    // Same id, so the same trajectory: only a label or the study name changed. Mark run.h5
+    // current so make does not ask again.
+    fs::last_write_time(h5Path, fs::file_time_type::clock::now());
     log.line("run " + spec.id + ": already complete (" + h5Path.string() + ")");
     return RunOutcome::Done;
   }
@@ -296,7 +299,7 @@ RunOutcome executeRun(const std::string& paramsPath, const RunOptions& options, 
         sim.restore(ck.state);
         frame = ck.frames;
         resumed = true;
-        const double rev = static_cast<double>(sched.stepOfFrame(frame - 1)) / sched.stepsPerRevolution;
+        const double rev = static_cast<double>(frame - 1) / spec.run.framesPerRevolution;
         ck.resumed += (ck.resumed.empty() ? "" : "; ") + utcNow() + " from checkpoint at frame " +
                       std::to_string(frame - 1) + " (revolution " + formatNumber(rev) + ") on " + hostName();
         log.line("run " + spec.id + ": resuming from checkpoint " + ckptPath.string() + " at frame " +

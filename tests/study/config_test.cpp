@@ -155,10 +155,10 @@ TEST(StudyConfig, MatrixExpandsWithFroudeScaling) {
       EXPECT_EQ(r.sim.material.restitution, 0.9);
       EXPECT_EQ(r.sim.material.muCylinder, 0.9);
     }
-  EXPECT_EQ(st.runs[1].label, "paper_rpm=4 volume_ratio=1/3");
+  EXPECT_EQ(st.runs[1].label, "paper_rpm=4 volume_ratio=0.333333");
   EXPECT_EQ(st.runs[0].bedId, st.runs[2].bedId);
   EXPECT_NE(st.runs[0].bedId, st.runs[1].bedId);
-  EXPECT_EQ(st.runs[5].id.rfind("paper_rpm56-volume_ratio1_3-", 0), 0u) << st.runs[5].id;
+  EXPECT_EQ(st.runs[5].id.rfind("paper_rpm56-volume_ratio0.333333-", 0), 0u) << st.runs[5].id;
 }
 
 TEST(StudyConfig, KtFollowsKnUnlessGiven) {
@@ -190,6 +190,10 @@ TEST(StudyConfig, IdsAreStableAndChangeOnlyWhereTheValuesChange) {
     EXPECT_EQ(a.runs[i].id == c.runs[i].id, i / 2 != 1) << i;
     EXPECT_EQ(a.runs[i].bedId, c.runs[i].bedId);
   }
+  // The same value written another way is the same run.
+  writeText(f, edited("[1, 1/3]", "[1.0, 0.3333333333333333]"));
+  const StudySpec same = loadStudy(f);
+  for (std::size_t i = 0; i < a.runs.size(); ++i) EXPECT_EQ(a.runs[i].id, same.runs[i].id);
   // Analysis settings change no run id.
   writeText(f, edited("  cell_size_m: 0.004\n", "  cell_size_m: 0.005\n"));
   const StudySpec e = loadStudy(f);
