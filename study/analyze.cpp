@@ -132,6 +132,10 @@ RunAnalysis analyzeRun(const fs::path& runH5, const AnalysisSettings& settings,
   }
 
   an::RadialParams radialParams;
+  // Surface columns scale with the drum (4 mm in the paper's R = 100 mm drum), so that a small
+  // drum still has enough columns in the central part of its chord.
+  an::ReposeParams reposeParams;
+  reposeParams.binWidth_m = std::clamp(R / 25.0, 1e-3, 4e-3);
   an::PetalAccumulator petals(R);
   FrameState state;
   std::vector<Eigen::Vector2d> xy(n), xySurf;
@@ -172,7 +176,7 @@ RunAnalysis analyzeRun(const fs::path& runH5, const AnalysisSettings& settings,
     out.laceySurface.push_back(surf.lacey);
     out.surfaceParticles.push_back(static_cast<int>(xySurf.size()));
 
-    const an::ReposeResult repose = an::reposeAngle(xy, diameter, R);
+    const an::ReposeResult repose = an::reposeAngle(xy, diameter, R, reposeParams);
     out.reposeAngle_deg.push_back(repose.angle_deg);
 
     const an::RadialSegregation radial =
@@ -264,6 +268,9 @@ RunAnalysis analyzeRun(const fs::path& runH5, const AnalysisSettings& settings,
     h5::setAttribute(root, "surface_rule", settings.surfaceRule);
     h5::setAttribute(root, "surface_tolerance_m", settings.surfaceTolerance_m);
     h5::setAttribute(root, "steady_state_revolutions", settings.steadyStateRevolutions);
+    h5::setAttribute(root, "repose_bin_width_m", reposeParams.binWidth_m);
+    h5::setAttribute(root, "repose_central_fraction", reposeParams.centralFraction);
+    h5::setAttribute(root, "field_cell_size_m", fieldParams.cellSize_m);
     h5::setAttribute(root, "equivalent_small_diameter_m", dRef);
     h5::setAttribute(root, "radius_m", R);
     h5::setAttribute(root, "length_m", L);
@@ -309,6 +316,7 @@ RunAnalysis analyzeRun(const fs::path& runH5, const AnalysisSettings& settings,
     h5::setAttribute(prof.id(), "surface_m", p.surface_m);
     h5::setAttribute(prof.id(), "active_layer_base_m", p.activeLayerBase_m);
     h5::setAttribute(prof.id(), "active_layer_thickness_m", p.activeLayerThickness_m);
+    h5::setAttribute(prof.id(), "active_layer_temperature_m2ps2", p.activeLayerTemperature_m2ps2);
     h5::setAttribute(prof.id(), "frames", static_cast<std::int64_t>(p.frames));
     h5::writeDoubles(prof.id(), "s_m", p.s_m);
     h5::writeDoubles(prof.id(), "along_surface_mps", p.alongSurface_mps);
@@ -453,6 +461,8 @@ RunAnalysis readRunAnalysis(const fs::path& analysisH5) {
     p.surface_m = h5::readDoubleAttribute(g.id(), "surface_m");
     p.activeLayerBase_m = h5::readDoubleAttribute(g.id(), "active_layer_base_m");
     p.activeLayerThickness_m = h5::readDoubleAttribute(g.id(), "active_layer_thickness_m");
+    p.activeLayerTemperature_m2ps2 =
+        h5::readDoubleAttribute(g.id(), "active_layer_temperature_m2ps2");
     p.frames = static_cast<int>(h5::readInt64Attribute(g.id(), "frames"));
     p.s_m = h5::readDoubles(g.id(), "s_m");
     p.alongSurface_mps = h5::readDoubles(g.id(), "along_surface_mps");

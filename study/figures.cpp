@@ -532,14 +532,15 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
                               : "Velocity along the surface, on the centre line";
     panel.x.title = temperature ? "granular temperature (m^2/s^2)"
                                 : "velocity along the free surface (m/s)";
-    panel.y.title = "distance from the drum centre along the surface normal (m)";
+    panel.y.title = "distance from the drum centre along the surface normal (mm)";
     panel.legendCorner = render::ChartPanel::LegendCorner::BottomRight;
     std::size_t k = 0;
     for (auto* e : ref) {
       const auto& p = e->a.profile;
       if (p.s_m.empty() || p.frames == 0) continue;
       std::vector<double> x = temperature ? p.temperature_m2ps2 : p.alongSurface_mps;
-      std::vector<double> y = p.s_m;
+      std::vector<double> y;
+      for (double s_m : p.s_m) y.push_back(1000.0 * s_m);
       render::Series s(rpmText(e->paperRpm()), x, y);
       s.colour = paletteColour(k++);
       s.markers = true;
