@@ -236,13 +236,21 @@ void writePng(const Image& image, const std::filesystem::path& path) {
 
   std::filesystem::path tmp = path;
   tmp += ".tmp";
+  std::error_code ec;
+  {
+    // VTK 9.1's PNG writer leaks libpng structs when it cannot open its file: check first.
+    std::ofstream probe(tmp, std::ios::binary | std::ios::trunc);
+    if (!probe) {
+      throw ImageError(path, "cannot write PNG: cannot open '" + tmp.string() +
+                                 "' for writing (does the folder exist?)");
+    }
+  }
   vtkNew<MessageCollector> messages;
   vtkNew<vtkPNGWriter> writer;
   writer->AddObserver(vtkCommand::ErrorEvent, messages);
   writer->SetInputData(data);
   writer->SetFileName(tmp.string().c_str());
   writer->Write();
-  std::error_code ec;
   if (!messages->errors.empty() || writer->GetErrorCode() != vtkErrorCode::NoError) {
     std::filesystem::remove(tmp, ec);
     std::string why = joined(messages->errors);
