@@ -4,3 +4,6 @@ file(GLOB ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(drumseg_engine STATIC ${ENGINE_SOURCES})
 target_include_directories(drumseg_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(drumseg_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+# sqrt without errno and FP operations assumed not to trap: lets the contact law vectorise and
+# if-convert; neither changes a computed value (IEEE results are the same bits).
+target_compile_options(drumseg_engine PRIVATE -fno-math-errno -fno-trapping-math)

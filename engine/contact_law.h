@@ -85,4 +85,39 @@ inline void tangentialForce(double* xi, double nx, double ny, double nz, double 
   }
 }
 
+// tangentialForce<true> without branches, for the vectorised pair loop: every branch is a
+// select of values computed on both sides, so the result is bit for bit the same as above.
+inline void tangentialForceSelect(double& hx, double& hy, double& hz, double nx, double ny,
+                                  double nz, double vtx, double vty, double vtz, double kt,
+                                  double etaT, double muFn, double dt, double& ftx, double& fty,
+                                  double& ftz) {
+  double sx = hx, sy = hy, sz = hz;
+  const double sn = sx * nx + sy * ny + sz * nz;
+  const double old2 = sx * sx + sy * sy + sz * sz;
+  const bool turn = sn != 0.0;
+  const double px = sx - sn * nx, py = sy - sn * ny, pz = sz - sn * nz;
+  const double new2 = px * px + py * py + pz * pz;
+  const bool rescale = turn && new2 > 0.0;
+  const double keep = rescale ? std::sqrt(old2 / (rescale ? new2 : 1.0)) : 1.0;
+  sx = turn ? px * keep : sx;  // px * 1.0 == px when only projected
+  sy = turn ? py * keep : sy;
+  sz = turn ? pz * keep : sz;
+  sx += vtx * dt;
+  sy += vty * dt;
+  sz += vtz * dt;
+  ftx = -kt * sx - etaT * vtx;
+  fty = -kt * sy - etaT * vty;
+  ftz = -kt * sz - etaT * vtz;
+  const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
+  const bool slide = ft2 > muFn * muFn;
+  const double scale = slide ? muFn / std::sqrt(slide ? ft2 : 1.0) : 1.0;
+  ftx = slide ? ftx * scale : ftx;
+  fty = slide ? fty * scale : fty;
+  ftz = slide ? ftz * scale : ftz;
+  const double invKt = 1.0 / kt;
+  hx = slide ? -(ftx + etaT * vtx) * invKt : sx;
+  hy = slide ? -(fty + etaT * vty) * invKt : sy;
+  hz = slide ? -(ftz + etaT * vtz) * invKt : sz;
+}
+
 }  // namespace drumseg::contact

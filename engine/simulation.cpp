@@ -53,6 +53,30 @@ struct HealthFlag {
   double value = 0, limit = 0;
 };
 
+// Per-thread scratch of the pair loop: one slot per contact of a chunk, structure of arrays
+// (the contact's entry and particles, outputs of the contact law). Sized once; it only grows
+// when a rebuild finds a particle with more list entries than before.
+struct PairBuffers {
+  enum Field {
+    Hx, Hy, Hz, Fx, Fy, Fz, Tix, Tiy, Tiz, Tjx, Tjy, Tjz, Delta, MinR, kFields
+  };
+  static constexpr int kChunk = 128;  // entries per chunk (plus one particle's): fits L1
+  std::size_t capacity = 0;           // slots per field
+  std::vector<double> data;
+  std::vector<std::int32_t> k, i, j, clear;
+  void ensure(int maxRowEntries) {
+    const std::size_t want = kChunk + static_cast<std::size_t>(maxRowEntries);
+    if (want <= capacity) return;
+    capacity = (want + 7) & ~std::size_t{7};
+    data.assign(capacity * kFields, 0.0);
+    k.assign(capacity, 0);
+    i.assign(capacity, 0);
+    j.assign(capacity, 0);
+    clear.assign(capacity, 0);
+  }
+  double* field(int q) { return data.data() + q * capacity; }
+};
+
 }  // namespace
 
 struct Simulation::Impl {
@@ -90,6 +114,8 @@ struct Simulation::Impl {
   std::vector<double> hist;             // 3 per entry: spring of i relative to j
   std::vector<double> pairMass;         // per entry: sqrt(mEff) (fixed k) or mEff (per pair)
   std::vector<std::int32_t> slabBegin;  // particle index range of each x slab
+  int maxRowEntries = 0;                // most list entries of one particle
+  std::vector<PairBuffers> pairBuffers; // per thread
   bool listValid = false;
   bool forcesValid = false;
   bool historyMapPending = false;  // histMap* hold the springs of a list dropped by addParticle
@@ -291,6 +317,8 @@ struct Simulation::Impl {
   void computePairMass() {
     const std::int64_t np = static_cast<std::int64_t>(n());
     pairMass.resize(nbr.size());
+    maxRowEntries = 0;
+    for (std::int64_t i = 0; i < np; ++i) maxRowEntries = std::max(maxRowEntries, nbrOffset[i + 1] - nbrOffset[i]);
     const bool pp = perPairStiffness;
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (std::int64_t i = 0; i < np; ++i)
@@ -453,89 +481,169 @@ struct Simulation::Impl {
     trq[3 * i + 2] = tz;
   }
 
-  // Pair forces of the particles of slab s (writes slabs s and s+1).
+  // Pair forces of the particles of slab s (writes slabs s and s+1), in chunks of particles
+  // whose entries fit the thread's buffers, three passes per chunk:
+  //  1. distance test over the chunk's half-list entries, branch-free: every entry's inputs go
+  //     to the next contact slot and the slot is kept when the spheres touch; the others are
+  //     listed for their springs to be cleared;
+  //  2. the contact law on the kept slots, structure of arrays, no branch: vectorised;
+  //  3. forces, torques and springs written back in the original (i, k) order, so that every
+  //     sum is formed in the same order as a plain loop over the list would form it.
   template <bool PerPair, bool Update>
-  void pairSlab(int s) {
+  void pairSlab(int s, PairBuffers& b) {
     const double dt = params.integration.dt_s;
     const double mu = params.material.muParticle;
     const double overlapFraction = params.integration.maxOverlapFraction;
     const double knFixed = params.contact.kn_Npm, ktFixed = params.contact.kt_Npm;
     const double ktOverKn = params.contact.ktOverKn;
-    for (std::int32_t i = slabBegin[s]; i < slabBegin[s + 1]; ++i) {
-      const double xi = pr[4 * i], yi = pr[4 * i + 1], zi = pr[4 * i + 2], ri = pr[4 * i + 3];
-      const double vxi = vel[3 * i], vyi = vel[3 * i + 1], vzi = vel[3 * i + 2];
-      const double wxi = omg[3 * i], wyi = omg[3 * i + 1], wzi = omg[3 * i + 2];
-      double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
-      for (std::int32_t k = nbrOffset[i]; k < nbrOffset[i + 1]; ++k) {
-        const std::int32_t j = nbr[k];
-        const double dx = xi - pr[4 * j], dy = yi - pr[4 * j + 1], dz = zi - pr[4 * j + 2];
-        const double rj = pr[4 * j + 3];
-        const double rsum = ri + rj;
-        const double d2 = dx * dx + dy * dy + dz * dz;
-        double* h = &hist[3 * k];
-        if (d2 >= rsum * rsum) {
-          if constexpr (Update) h[0] = h[1] = h[2] = 0.0;
-          continue;
+    const double knPM = knPerMass, etaNPM = etaNPerMass, etaTPM = etaTPerMass;
+    const double etaNC = etaNCoef, etaTC = etaTCoef;
+    std::int32_t* __restrict slotK = b.k.data();
+    std::int32_t* __restrict slotI = b.i.data();
+    std::int32_t* __restrict clear = b.clear.data();
+    const double* __restrict P = pr.data();
+    const double* __restrict V = vel.data();
+    const double* __restrict W = omg.data();
+    const double* __restrict PM = pairMass.data();
+    const std::int32_t* __restrict NB = nbr.data();
+    const std::int32_t* __restrict OFF = nbrOffset.data();
+    double* __restrict H = hist.data();
+    double* __restrict F = frc.data();
+    double* __restrict T = trq.data();
+    const std::int32_t end = slabBegin[s + 1];
+    std::int32_t i = slabBegin[s];
+    double* __restrict hxA = b.field(PairBuffers::Hx);
+    double* __restrict hyA = b.field(PairBuffers::Hy);
+    double* __restrict hzA = b.field(PairBuffers::Hz);
+    double* __restrict fxA = b.field(PairBuffers::Fx);
+    double* __restrict fyA = b.field(PairBuffers::Fy);
+    double* __restrict fzA = b.field(PairBuffers::Fz);
+    double* __restrict tixA = b.field(PairBuffers::Tix);
+    double* __restrict tiyA = b.field(PairBuffers::Tiy);
+    double* __restrict tizA = b.field(PairBuffers::Tiz);
+    double* __restrict tjxA = b.field(PairBuffers::Tjx);
+    double* __restrict tjyA = b.field(PairBuffers::Tjy);
+    double* __restrict tjzA = b.field(PairBuffers::Tjz);
+    double* __restrict deltaA = b.field(PairBuffers::Delta);
+    double* __restrict minRA = b.field(PairBuffers::MinR);
+    std::int32_t* __restrict slotJ = b.j.data();
+    while (i < end) {
+      // Pass 1.
+      const std::int32_t i0 = i;
+      int m = 0, nClear = 0;
+      for (; i < end && m + nClear < PairBuffers::kChunk; ++i) {
+        const double xi = P[4 * i], yi = P[4 * i + 1], zi = P[4 * i + 2], ri = P[4 * i + 3];
+        for (std::int32_t k = OFF[i]; k < OFF[i + 1]; ++k) {
+          const std::int32_t j = NB[k];
+          const double dx = xi - P[4 * j], dy = yi - P[4 * j + 1], dz = zi - P[4 * j + 2];
+          const double rsum = ri + P[4 * j + 3];
+          const double d2 = dx * dx + dy * dy + dz * dz;
+          slotK[m] = k;
+          slotI[m] = i;
+          slotJ[m] = j;
+          clear[nClear] = k;
+          const bool touch = d2 < rsum * rsum;
+          m += touch;
+          nClear += !touch;
         }
-        const double d = std::sqrt(d2);
+      }
+      if constexpr (Update) {
+        for (int q = 0; q < nClear; ++q) H[3 * clear[q]] = H[3 * clear[q] + 1] = H[3 * clear[q] + 2] = 0.0;
+      }
+      // Pass 2: the same arithmetic, in the same order, as the scalar contact law.
+#pragma omp simd
+      for (int c = 0; c < m; ++c) {
+        const std::int32_t pi = slotI[c], pj = slotJ[c], k = slotK[c];
+        const double dx = P[4 * pi] - P[4 * pj], dy = P[4 * pi + 1] - P[4 * pj + 1];
+        const double dz = P[4 * pi + 2] - P[4 * pj + 2];
+        const double ri = P[4 * pi + 3], rj = P[4 * pj + 3];
+        const double rsum = ri + rj;
+        const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
         const double invD = 1.0 / d;
         const double nx = dx * invD, ny = dy * invD, nz = dz * invD;  // from j to i
         const double delta = rsum - d;
-        if (delta > overlapFraction * std::min(ri, rj))
-          record(1, std::min(idOf[i], idOf[j]), std::max(idOf[i], idOf[j]),
-                 delta / std::min(ri, rj), overlapFraction);
         // Levers to the contact point in the middle of the overlap.
         const double li = ri - 0.5 * delta, lj = rj - 0.5 * delta;
-        const double sx = li * wxi + lj * omg[3 * j];
-        const double sy = li * wyi + lj * omg[3 * j + 1];
-        const double sz = li * wzi + lj * omg[3 * j + 2];
+        const double sx = li * W[3 * pi] + lj * W[3 * pj];
+        const double sy = li * W[3 * pi + 1] + lj * W[3 * pj + 1];
+        const double sz = li * W[3 * pi + 2] + lj * W[3 * pj + 2];
         // Relative surface velocity at the contact: v_i - v_j - (li w_i + lj w_j) x n.
-        const double vrx = vxi - vel[3 * j] - (sy * nz - sz * ny);
-        const double vry = vyi - vel[3 * j + 1] - (sz * nx - sx * nz);
-        const double vrz = vzi - vel[3 * j + 2] - (sx * ny - sy * nx);
+        const double vrx = V[3 * pi] - V[3 * pj] - (sy * nz - sz * ny);
+        const double vry = V[3 * pi + 1] - V[3 * pj + 1] - (sz * nx - sx * nz);
+        const double vrz = V[3 * pi + 2] - V[3 * pj + 2] - (sx * ny - sy * nx);
         const double vn = vrx * nx + vry * ny + vrz * nz;
         double kn, kt, etaN, etaT;
         if constexpr (PerPair) {
-          const double mEff = pairMass[k];
-          kn = knPerMass * mEff;
+          const double mEff = PM[k];
+          kn = knPM * mEff;
           kt = ktOverKn * kn;
-          etaN = etaNPerMass * mEff;
-          etaT = etaTPerMass * mEff;
+          etaN = etaNPM * mEff;
+          etaT = etaTPM * mEff;
         } else {
           kn = knFixed;
           kt = ktFixed;
-          const double sm = pairMass[k];  // sqrt(mi mj / (mi + mj))
-          etaN = etaNCoef * sm;  // Table 1, m = mi mj / (mi + mj)
-          etaT = etaTCoef * sm;  // Table 1, m = (2/7) mi mj / (mi + mj)
+          const double sm = PM[k];  // sqrt(mi mj / (mi + mj))
+          etaN = etaNC * sm;  // Table 1, m = mi mj / (mi + mj)
+          etaT = etaTC * sm;  // Table 1, m = (2/7) mi mj / (mi + mj)
         }
         double fn = kn * delta - etaN * vn;  // eq. 3, no attraction
-        if (fn < 0.0) fn = 0.0;
+        fn = fn < 0.0 ? 0.0 : fn;
         const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
-        double ftx, fty, ftz;
-        contact::tangentialForce<Update>(h, nx, ny, nz, vtx, vty, vtz, kt, etaT, mu * fn, dt, ftx,
-                                         fty, ftz);
-        const double fx = fn * nx + ftx, fy = fn * ny + fty, fz = fn * nz + ftz;
-        fxi += fx;
-        fyi += fy;
-        fzi += fz;
-        frc[3 * j] -= fx;
-        frc[3 * j + 1] -= fy;
-        frc[3 * j + 2] -= fz;
+        double ftx, fty, ftz, hx = H[3 * k], hy = H[3 * k + 1], hz = H[3 * k + 2];
+        contact::tangentialForceSelect(hx, hy, hz, nx, ny, nz, vtx, vty, vtz, kt, etaT, mu * fn, dt,
+                                       ftx, fty, ftz);
+        hxA[c] = hx;
+        hyA[c] = hy;
+        hzA[c] = hz;
+        fxA[c] = fn * nx + ftx;
+        fyA[c] = fn * ny + fty;
+        fzA[c] = fn * nz + ftz;
         // eq. 7 for both: T_i = (-li n) x F_t, T_j = (lj n) x (-F_t).
         const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
-        txi -= li * cx;
-        tyi -= li * cy;
-        tzi -= li * cz;
-        trq[3 * j] -= lj * cx;
-        trq[3 * j + 1] -= lj * cy;
-        trq[3 * j + 2] -= lj * cz;
+        tixA[c] = li * cx;
+        tiyA[c] = li * cy;
+        tizA[c] = li * cz;
+        tjxA[c] = lj * cx;
+        tjyA[c] = lj * cy;
+        tjzA[c] = lj * cz;
+        deltaA[c] = delta;
+        minRA[c] = std::min(ri, rj);
       }
-      frc[3 * i] += fxi;
-      frc[3 * i + 1] += fyi;
-      frc[3 * i + 2] += fzi;
-      trq[3 * i] += txi;
-      trq[3 * i + 1] += tyi;
-      trq[3 * i + 2] += tzi;
+      // Pass 3.
+      int c = 0;
+      for (std::int32_t p = i0; p < i; ++p) {
+        double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
+        for (; c < m && slotI[c] == p; ++c) {
+          const std::int32_t k = slotK[c], j = slotJ[c];
+          const double minR = minRA[c];
+          if (deltaA[c] > overlapFraction * minR) [[unlikely]]
+            record(1, std::min(idOf[p], idOf[j]), std::max(idOf[p], idOf[j]), deltaA[c] / minR,
+                   overlapFraction);
+          fxi += fxA[c];
+          fyi += fyA[c];
+          fzi += fzA[c];
+          F[3 * j] -= fxA[c];
+          F[3 * j + 1] -= fyA[c];
+          F[3 * j + 2] -= fzA[c];
+          txi -= tixA[c];
+          tyi -= tiyA[c];
+          tzi -= tizA[c];
+          T[3 * j] -= tjxA[c];
+          T[3 * j + 1] -= tjyA[c];
+          T[3 * j + 2] -= tjzA[c];
+          if constexpr (Update) {
+            H[3 * k] = hxA[c];
+            H[3 * k + 1] = hyA[c];
+            H[3 * k + 2] = hzA[c];
+          }
+        }
+        F[3 * p] += fxi;
+        F[3 * p + 1] += fyi;
+        F[3 * p + 2] += fzi;
+        T[3 * p] += txi;
+        T[3 * p + 1] += tyi;
+        T[3 * p + 2] += tzi;
+      }
     }
   }
 
@@ -543,13 +651,16 @@ struct Simulation::Impl {
   void computeForcesT() {
     const std::int64_t np = static_cast<std::int64_t>(n());
     if (Record) wallRecord.resize(9 * n(), 0.0);
+    if (static_cast<int>(pairBuffers.size()) < threads) pairBuffers.resize(threads);
+    for (auto& b : pairBuffers) b.ensure(maxRowEntries);
 #pragma omp parallel num_threads(threads)
     {
+      PairBuffers& buffers = pairBuffers[omp_get_thread_num()];
 #pragma omp for schedule(static)
       for (std::int64_t i = 0; i < np; ++i) wallAndBody<PerPair, Update, Record>(i);
       for (int colour = 0; colour < 2; ++colour) {
 #pragma omp for schedule(dynamic, 1)
-        for (int s = colour; s < gridNx; s += 2) pairSlab<PerPair, Update>(s);
+        for (int s = colour; s < gridNx; s += 2) pairSlab<PerPair, Update>(s, buffers);
       }
     }
   }
