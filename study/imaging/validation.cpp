@@ -53,7 +53,7 @@ PhotoValidation validatePhotoMethod(std::span<const Eigen::Vector3d> position_m,
   }
   const double plateZ_m = 0.5 * drumLength_m;
   const std::vector<std::uint8_t> front =
-      analysis::frontLayerMask(position_m, diameter_m, drumLength_m, options.surface);
+      analysis::frontLayerMask(position_m, diameter_m, drumLength_m, options.visible);
 
   // The render: beads near the front plate only.
   std::vector<Eigen::Vector3d> pos;
@@ -180,7 +180,7 @@ PhotoValidation validatePhotoMethod(std::span<const Eigen::Vector3d> position_m,
   };
   v.whole = countIn(0, 0, gray.width, gray.height);
   if (v.whole.trueBig == 0 || v.whole.trueSmall == 0) {
-    throw std::invalid_argument("validatePhotoMethod: the front layer holds " +
+    throw std::invalid_argument("validatePhotoMethod: the visible layer holds " +
                                 std::to_string(v.whole.trueBig) + " big and " +
                                 std::to_string(v.whole.trueSmall) +
                                 " small beads; both species are needed");
@@ -204,6 +204,17 @@ PhotoValidation validatePhotoMethod(std::span<const Eigen::Vector3d> position_m,
                                                   drumLength_m, dSmallRef, mixing.grid,
                                                   options.surface)
                        .surface;
+  {
+    analysis::SurfaceLayerRule visibleRule = options.visible;
+    v.visibleIndex = analysis::bulkAndSurfaceMixing(position_m, diameter_m, isSmall,
+                                                    drumRadius_m, drumLength_m, dSmallRef,
+                                                    mixing.grid, visibleRule)
+                         .surface;
+    v.visibleIndexError = std::abs(v.imageIndex.weightedLacey - v.visibleIndex.weightedLacey);
+  }
+  const std::vector<std::uint8_t> surfaceLayer =
+      analysis::frontLayerMask(position_m, diameter_m, drumLength_m, options.surface);
+  for (std::uint8_t in : surfaceLayer) v.surfaceLayerBeads += in;
   v.indexError = std::abs(v.imageIndex.weightedLacey - v.surfaceIndex.weightedLacey);
   v.indexRelativeError =
       v.surfaceIndex.weightedLacey > 0 ? v.indexError / v.surfaceIndex.weightedLacey : 0.0;

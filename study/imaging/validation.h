@@ -3,18 +3,24 @@
 // small-particle concentration error 1.74%, index error 0.87%).
 //
 // The bed (a simulation frame) is rendered photo-like (render/photo.h), the bright spots are
-// detected (bright_spots.h), and detections are matched to the TRUE FRONT-LAYER beads (the
-// particles of analysis::frontLayerMask, what the particle-based surface index uses):
-//   matching: every (detection, front bead) pair closer than matchRadiusFactor x the bead's
+// detected (bright_spots.h), and detections are matched to the beads THE CAMERA SEES: those
+// whose front is within `visible.tolerance_m` (0.35 mm) of the front plate
+// (analysis::frontLayerMask with that rule). A camera sees beads a few tenths of a mm behind the
+// plate as well as those touching it (a settled DEM bed has about one such bead for every four
+// touching ones), so the recognition truth is this visible layer, while the index is compared
+// with the simulation's surface index on its own layer rule (`surface`, 0.1 mm by default):
+//   matching: every (detection, visible bead) pair closer than matchRadiusFactor x the bead's
 //   radius, taken in order of increasing distance, each detection and bead used once.
-//   recognised: a front bead matched by a detection of its own class.
-//   recognition rate (ours) = recognised / front beads of that species;
+//   recognised: a visible bead matched by a detection of its own class.
+//   recognition rate (ours) = recognised / visible beads of that species;
 //   count rate (the paper's 1540 -> 1547 = 99.55%) = 1 - |detected - true| / true.
 //   small concentration c = Ns ds^3 / (Ns ds^3 + Nb db^3) with the nominal diameters of
 //   ImageMixingOptions for truth and image alike (so only the counts differ);
 //   concentration error = |c_image - c_true| / c_true.
 //   index error = |M_image - M_surface|, M_surface = analysis::bulkAndSurfaceMixing(...).surface
-//   on the same grid, with dSmallRef = the mean small diameter of the bed.
+//   on the same grid, with dSmallRef = the mean small diameter of the bed; also against the
+//   same index of the visible layer (the method's own error, without the layer definitions'
+//   difference).
 #pragma once
 
 #include <array>
@@ -36,7 +42,11 @@ struct PhotoValidationOptions {
   bool calibrate = false;            // pick the thresholds from one sub-image first
   int calibrationSize_px = 150;      // the paper's sub-image size
   ImageMixingOptions mixing;         // nominal diameters and the grid (drumRadius_m is the bed's)
-  analysis::SurfaceLayerRule surface;
+  analysis::SurfaceLayerRule surface;            // layer of the particle-based surface index
+  // Layer the camera sees, the recognition truth. 0.35 mm: with the renderer's dimming
+  // exp(-gap / 0.5 mm), a small bead's highlight drops below the default threshold about there
+  // (on a DEM-settled bed, 0.35 mm gave the fewest unmatched detections and missed beads).
+  analysis::SurfaceLayerRule visible{3.5e-4};
   double renderDepth_m = 3e-3;       // beads whose front is deeper behind the plate are not drawn
   double matchRadiusFactor = 1.0;    // detection within this x bead radius of its centre
   int subImages = 19;
@@ -46,7 +56,7 @@ struct PhotoValidationOptions {
 };
 
 struct RecognitionCounts {
-  int trueBig = 0, trueSmall = 0;              // front-layer beads
+  int trueBig = 0, trueSmall = 0;              // visible beads
   int detectedBig = 0, detectedSmall = 0;
   int recognisedBig = 0, recognisedSmall = 0;  // matched with the right class
   int bigSeenAsSmall = 0, smallSeenAsBig = 0;  // matched with the wrong class
@@ -65,7 +75,11 @@ struct PhotoValidation {
   double smallConcentrationTrue = 0, smallConcentrationImage = 0;
   double smallConcentrationError = 0;   // relative
   analysis::MixingResult imageIndex;    // from the detections
-  analysis::MixingResult surfaceIndex;  // particle-based, front layer
+  analysis::MixingResult surfaceIndex;  // particle-based, surface layer (options.surface)
+  int surfaceLayerBeads = 0;            // beads in that layer (visible ones: whole.true*)
+  // The same index over the visible layer: what the image can at best give.
+  analysis::MixingResult visibleIndex;
+  double visibleIndexError = 0;         // |M_image - M_visible|
   double indexError = 0;                // |M_image - M_surface|, weighted Lacey
   double indexRelativeError = 0;        // indexError / M_surface
   // The random sub-images (paper: 19 of 150x150 px), totals over them.
@@ -76,19 +90,19 @@ struct PhotoValidation {
   int subImageSize_px = 0;
   render::Image photo;                   // the render
   std::vector<Detection> detections;
-  std::vector<std::array<double, 2>> notRecognised_px;  // front beads missed or misclassified
+  std::vector<std::array<double, 2>> notRecognised_px;  // visible beads missed or misclassified
 };
 
 // position_m: 3D centres (z along the drum axis, front plate at +drumLength_m / 2); diameter_m;
 // isSmall: 1 for the small species. Throws std::invalid_argument for mismatched sizes or when
-// the bed has no front-layer bead of some species.
+// the bed has no visible bead of some species.
 PhotoValidation validatePhotoMethod(std::span<const Eigen::Vector3d> position_m,
                                     std::span<const double> diameter_m,
                                     std::span<const std::uint8_t> isSmall, double drumRadius_m,
                                     double drumLength_m, const PhotoValidationOptions& options);
 
 // Figure-ready annotated picture of a validation: the render with detections marked by class
-// (annotate(): big cyan rings, small red rings, drum circle green), front beads that were not
+// (annotate(): big cyan rings, small red plus, drum circle green), visible beads that were not
 // recognised (missed or wrong class) marked with a yellow cross, and the sub-image windows framed
 // in white.
 render::Image validationFigure(const PhotoValidation& validation);

@@ -21,7 +21,8 @@ struct TestBed {
   std::vector<Eigen::Vector3d> position_m;
   std::vector<double> diameter_m;
   std::vector<std::uint8_t> isSmall;
-  int frontCount = 0;  // the first frontCount beads touch the front plate
+  int frontCount = 0;  // the first frontCount beads touch the front plate (or, the nearFraction
+                       // of them, sit within nearGapMax_m of it)
 };
 
 struct TestBedOptions {
@@ -32,6 +33,9 @@ struct TestBedOptions {
   double pSmallWall = 0.55;        // ... and at the wall (linear in between)
   int frontAttempts = 400000;      // random sequential insertion tries, front layer
   int backAttempts = 60000;        // ... back layer
+  double nearFraction = 0.0;       // share of front beads set back from the plate by ...
+  double nearGapMin_m = 0.12e-3;   // ... this much up to ... (off the 0.1 mm surface layer,
+  double nearGapMax_m = 0.25e-3;   // ... this much             still seen by the camera)
   double backGapMin_m = 0.5e-3;    // back-layer beads' front this far behind the plate ...
   double backGapMax_m = 3.0e-3;    // ... up to this
   std::uint64_t seed = 7;
@@ -70,8 +74,11 @@ inline void insertLayer(TestBed& bed, const TestBedOptions& o, int attempts, boo
     if (!free) continue;
     const double plate = 0.5 * o.drumLength_m;
     // Front beads touch the plate (a contact overlap of up to 10 um); back beads sit deeper.
-    const double gap = frontLayer ? -1e-5 * unit(rng)
-                                  : o.backGapMin_m + (o.backGapMax_m - o.backGapMin_m) * unit(rng);
+    double gap = frontLayer ? -1e-5 * unit(rng)
+                            : o.backGapMin_m + (o.backGapMax_m - o.backGapMin_m) * unit(rng);
+    if (frontLayer && o.nearFraction > 0 && unit(rng) < o.nearFraction) {
+      gap = o.nearGapMin_m + (o.nearGapMax_m - o.nearGapMin_m) * unit(rng);
+    }
     bed.position_m.emplace_back(x, y, plate - gap - 0.5 * d);
     bed.diameter_m.push_back(d);
     bed.isSmall.push_back(small ? 1 : 0);

@@ -49,6 +49,7 @@ TEST(PhotoValidation, CleanRenderMeetsThePaperAccuracy) {
   EXPECT_GE(v.whole.smallCountRate(), 0.99);
   EXPECT_LT(v.smallConcentrationError, 0.02);
   EXPECT_LT(v.indexError, 0.01);
+  EXPECT_NEAR(v.visibleIndex.weightedLacey, v.surfaceIndex.weightedLacey, 1e-12);  // same layer
   EXPECT_GT(v.surfaceIndex.weightedLacey, 0.05);  // the bed is segregated: a real test
   EXPECT_EQ(v.subImagesUsed, 19);
   EXPECT_GE(v.subImageTotals.bigRecognition(), 0.99);
@@ -106,6 +107,31 @@ TEST(PhotoValidation, NoiseAndUnevenLightDegradeGracefully) {
   print("noise 20 alone", n);
   EXPECT_GE(n.whole.bigRecognition(), 0.99);
   EXPECT_GE(n.whole.smallRecognition(), 0.98);
+}
+
+// A settled DEM bed has beads a few tenths of a mm off the plate: the camera sees them, the
+// 0.1 mm surface layer does not hold them. Recognition counts them (the visible layer); the
+// index is still compared with the surface layer's.
+TEST(PhotoValidation, BeadsJustBehindThePlateAreSeenAndCounted) {
+  imaging::testing::TestBedOptions bo;
+  bo.nearFraction = 0.2;
+  bo.seed = 11;
+  const auto b = imaging::testing::makeTestBed(bo);
+  const imaging::PhotoValidation v = imaging::validatePhotoMethod(
+      b.position_m, b.diameter_m, b.isSmall, b.drumRadius_m, b.drumLength_m, {});
+  print("20% of the front beads 0.12-0.25 mm off the plate", v);
+  EXPECT_EQ(v.whole.trueBig + v.whole.trueSmall, b.frontCount);
+  EXPECT_NEAR(v.surfaceLayerBeads, 0.8 * b.frontCount, 0.02 * b.frontCount);
+  EXPECT_GE(v.whole.bigRecognition(), 0.99);
+  EXPECT_GE(v.whole.smallRecognition(), 0.99);
+  EXPECT_GE(v.whole.bigCountRate(), 0.99);
+  EXPECT_GE(v.whole.smallCountRate(), 0.99);
+  // The method against the layer it sees; the surface layer is a random 80% of it, whose
+  // index differs by its own sampling (printed, and bounded loosely).
+  std::printf("M visible layer %.4f, error %.4f\n", v.visibleIndex.weightedLacey,
+              v.visibleIndexError);
+  EXPECT_LT(v.visibleIndexError, 0.01);
+  EXPECT_LT(v.indexError, 0.03);
 }
 
 TEST(PhotoValidation, RefusesMismatchedInput) {
