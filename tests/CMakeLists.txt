@@ -20,6 +20,10 @@ if(TARGET drumseg_render_gl)
   drumseg_test_binary(imaging_tests study/imaging drumseg_render_gl ${OSMESA_LIBRARY}
     drumseg_imaging_obj drumseg_analysis_obj drumseg_render)
   drumseg_test_binary(study_tests study drumseg_render_gl ${OSMESA_LIBRARY} drumseg_study)
+  # The end-to-end test runs the drumseg command itself.
+  if(TARGET study_tests AND TARGET drumseg)
+    add_dependencies(study_tests drumseg)
+  endif()
   foreach(t render_tests imaging_tests study_tests)
     if(TARGET ${t})
       set_target_properties(${t} PROPERTIES ENABLE_EXPORTS ON)

@@ -1,0 +1,120 @@
+// End to end on studies/ci.yaml, as a user runs it: `drumseg plan`, then make on the generated
+// study.mk with two jobs (beds, runs, analyses, figures), then checks of what came out: every
+// run's run.h5 and analysis, summary.csv, paper_comparison.md, the figure set and index.html,
+// and the physics the paper reports at the two ends of the speed range.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "study/analyze.h"
+#include "study/config.h"
+#include "study/run_file.h"
+#include "study/runner.h"
+
+namespace fs = std::filesystem;
+using namespace drumseg::study;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const RunAnalysis* findRun(const std::vector<RunAnalysis>& runs, double paperRpm, double ratio) {
+  for (const auto& r : runs)
+    if (std::fabs(r.paperRpm - paperRpm) < 1e-6 && std::fabs(r.volumeRatio - ratio) < 1e-6)
+      return &r;
+  return nullptr;
+}
+
+}  // namespace
+
+TEST(EndToEnd, CiStudyGivesRunsAnalysesFiguresAndThePapersTrends) {
+  unsetenv("DISPLAY");
+  const fs::path src = DRUMSEG_SOURCE_DIR;
+  const fs::path drumseg = fs::path(DRUMSEG_BINARY_DIR) / "drumseg";
+  const fs::path out = fs::path(DRUMSEG_BINARY_DIR) / "e2e_ci";
+  ASSERT_TRUE(fs::exists(drumseg)) << drumseg;
+  fs::remove_all(out);
+  const std::string study = (src / "studies" / "ci.yaml").string();
+
+  const std::string plan = "'" + drumseg.string() + "' plan '" + study + "' --out '" +
+                           out.string() + "' --no-calibrate > '" + (out.string() + ".plan.log") +
+                           "' 2>&1";
+  ASSERT_EQ(std::system(plan.c_str()), 0) << slurp(out.string() + ".plan.log");
+  const std::string make = "make --no-print-directory -j2 -f '" + (out / "study.mk").string() +
+                           "' all > '" + (out.string() + ".make.log") + "' 2>&1";
+  ASSERT_EQ(std::system(make.c_str()), 0) << slurp(out.string() + ".make.log");
+
+  const StudySpec spec = loadStudy(study);
+  ASSERT_EQ(spec.runs.size(), 4u);
+  std::vector<RunAnalysis> analyses;
+  for (const RunSpec& run : spec.runs) {
+    const fs::path dir = runDirectory(out, run.id);
+    ASSERT_TRUE(fs::exists(dir / "run.h5")) << dir;
+    ASSERT_TRUE(fs::exists(dir / "run.xdmf")) << dir;
+    ASSERT_TRUE(fs::exists(dir / "lacey.csv")) << dir;
+    RunFileReader reader((dir / "run.h5").string());
+    // revolutions x frames per revolution, plus the settled bed
+    EXPECT_EQ(static_cast<std::int64_t>(reader.frameCount()), frameSchedule(run).frames);
+    EXPECT_GE(reader.frameCount(), 11u);
+    analyses.push_back(readRunAnalysis(dir / "analysis.h5"));
+    const auto& a = analyses.back();
+    EXPECT_EQ(a.weightedBulk.size(), reader.frameCount());
+    // A bed settled from a random mix starts well mixed.
+    EXPECT_LT(a.weightedBulk.front(), 0.15) << run.label;
+  }
+
+  // Slow (rolling, Fr = 1.8e-3): small beads gather in the core and the bed segregates; its
+  // surface stands near the paper's dynamic repose angle (33.5 degrees at 2 rpm).
+  const RunAnalysis* slow = findRun(analyses, 4, 1);
+  const RunAnalysis* fast = findRun(analyses, 56, 1);
+  ASSERT_NE(slow, nullptr);
+  ASSERT_NE(fast, nullptr);
+  EXPECT_EQ(slow->summary.regime, "rolling");
+  EXPECT_EQ(fast->summary.regime, "cataracting");
+  EXPECT_GT(slow->summary.radialSegregation, 0.3);
+  EXPECT_GT(slow->summary.weightedLaceyBulk, 0.2);
+  EXPECT_GT(slow->summary.reposeAngle_deg, 25.0);
+  EXPECT_LT(slow->summary.reposeAngle_deg, 42.0);
+  // Fast (cataracting): the core is gone, the bed is far better mixed than at 4 rpm.
+  EXPECT_LT(fast->summary.radialSegregation, 0.2);
+  EXPECT_LT(fast->summary.weightedLaceyBulk, 0.7 * slow->summary.weightedLaceyBulk);
+
+  // The tables and the figure set.
+  const std::string summary = slurp(out / "summary.csv");
+  EXPECT_EQ(std::count(summary.begin(), summary.end(), '\n'), 5);  // header + 4 runs
+  const std::string comparison = slurp(out / "paper_comparison.md");
+  EXPECT_NE(comparison.find("reproduced"), std::string::npos);
+  EXPECT_NE(comparison.find("Image analysis validation"), std::string::npos);
+  const fs::path figs = out / "figures";
+  for (const char* f : {"fig05_sun_pattern.png", "fig06_steady_states.png",
+                        "fig06_bulk_midplane.png", "fig07_reverse_segregation.png",
+                        "fig08_index_vs_revolutions.png", "fig09_all_speeds.png",
+                        "fig10_velocity_4rpm.png", "fig10_velocity_56rpm.png",
+                        "fig11_velocity_profiles.png", "fig12_granular_temperature.png",
+                        "fig13_volume_ratios.png", "fig14_volume_ratios_56rpm.png",
+                        "fig15c_granular_temperature_56rpm.png", "repose_angle_vs_rpm.png",
+                        "final_index_vs_rpm.png", "radial_segregation_vs_rpm.png",
+                        "photo_validation.png", "index.html", ".done"}) {
+    EXPECT_TRUE(fs::exists(figs / f)) << f;
+    if (fs::exists(figs / f) && std::string(f).ends_with(".png")) {
+      EXPECT_GT(fs::file_size(figs / f), 10000u) << f;
+      EXPECT_NE(slurp(figs / "index.html").find(f), std::string::npos) << f;
+    }
+  }
+
+  // make again: everything is up to date, nothing reruns.
+  const std::string again = "make --no-print-directory -q -f '" + (out / "study.mk").string() +
+                            "' outputs";
+  EXPECT_EQ(std::system(again.c_str()), 0);
+}
