@@ -342,7 +342,8 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
   auto photoOptionsFor = [&](const RunEntry& e) {
     imaging::PhotoValidationOptions o;
     // The paper's scale: 200 mm drum over ~1152 px of a 1200 px frame, 5.76 px/mm.
-    const int h = std::max(240, static_cast<int>(std::lround(e.a.radius_m * 12000.0)));
+    // Keeping the scale keeps the paper's spot areas (16 px big, 4 px small) and thresholds.
+    const int h = std::max(120, static_cast<int>(std::lround(e.a.radius_m * 12000.0)));
     o.photo.height_px = h;
     o.photo.width_px = (h * 8) / 5;
     o.mixing.drumRadius_m = e.a.radius_m;
@@ -391,7 +392,9 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
                << ", volume ratio " << ratioText(e.ratio()) << ", " << v.photo.width << "x"
                << v.photo.height << " px (the paper's 5.76 px/mm), threshold "
                << v.spotsUsed.threshold << ", big from " << v.spotsUsed.bigMinArea_px
-               << " px.\n\n"
+               << " px. True counts are the beads the camera sees (front within 0.35 mm of the "
+                  "plate); the index is compared with the particle-based surface index (beads "
+                  "touching the plate) and with the same index of the visible beads.\n\n"
                << "| quantity | paper | drumseg (whole picture) | drumseg (" << v.subImagesUsed
                << " sub-images of " << v.subImageSize_px << " px) |\n|---|---|---|---|\n"
                << "| big beads: true -> detected | 1540 -> 1547 | " << w.trueBig << " -> "
@@ -414,7 +417,10 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
                << "| mixing-index error | 0.87% | "
                << fmt(100 * v.indexRelativeError, "%.2f") << "% (M image "
                << fmt(v.imageIndex.weightedLacey, "%.4f") << " vs surface "
-               << fmt(v.surfaceIndex.weightedLacey, "%.4f") << ") | - |\n\n";
+               << fmt(v.surfaceIndex.weightedLacey, "%.4f") << "); vs visible beads "
+               << fmt(100 * v.visibleIndexError / std::max(1e-12, v.visibleIndex.weightedLacey),
+                      "%.2f")
+               << "% | - |\n\n";
              validationText = t.str();
            });
   }
