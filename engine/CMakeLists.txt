@@ -7,3 +7,9 @@ target_link_libraries(drumseg_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 # sqrt without errno and FP operations assumed not to trap: lets the contact law vectorise and
 # if-convert; neither changes a computed value (IEEE results are the same bits).
 target_compile_options(drumseg_engine PRIVATE -fno-math-errno -fno-trapping-math)
+# The contact law is compiled for AVX-512, AVX2 and the baseline and picked at run time (GCC
+# target_clones; identical bits, see engine/simulation.cpp). Off: baseline only.
+option(DRUMSEG_ENGINE_CLONES "Runtime-dispatched AVX2/AVX-512 contact law in the engine" ON)
+if(DRUMSEG_ENGINE_CLONES)
+  target_compile_definitions(drumseg_engine PRIVATE DRUMSEG_ENGINE_CLONES)
+endif()

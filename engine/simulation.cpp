@@ -77,6 +77,122 @@ struct PairBuffers {
   double* field(int q) { return data.data() + q * capacity; }
 };
 
+// Inputs of the contact law for the slots of one chunk (see Simulation::Impl::pairSlab).
+struct ContactLawArgs {
+  const double* P;   // x, y, z, r per particle
+  const double* V;   // velocity
+  const double* W;   // angular velocity
+  const double* PM;  // pair mass term per list entry
+  const double* H;   // tangential springs per list entry
+  const std::int32_t* slotI;
+  const std::int32_t* slotJ;
+  const std::int32_t* slotK;
+  double* out;        // PairBuffers::field(0)
+  std::size_t stride; // PairBuffers::capacity
+  double dt, mu, knFixed, ktFixed, ktOverKn, knPerMass, etaNPerMass, etaTPerMass, etaNCoef, etaTCoef;
+};
+
+// Pass 2 of the pair loop: the contact law (eqs. 3-7) for slots 0..m-1, the same arithmetic in
+// the same order as the scalar law, branch-free so that it vectorises.
+template <bool PerPair>
+[[gnu::always_inline]] inline void contactLawBody(const ContactLawArgs& a, int m) {
+  const double* __restrict P = a.P;
+  const double* __restrict V = a.V;
+  const double* __restrict W = a.W;
+  const double* __restrict PM = a.PM;
+  const double* __restrict H = a.H;
+  const std::int32_t* __restrict slotI = a.slotI;
+  const std::int32_t* __restrict slotJ = a.slotJ;
+  const std::int32_t* __restrict slotK = a.slotK;
+  double* __restrict hxA = a.out + PairBuffers::Hx * a.stride;
+  double* __restrict hyA = a.out + PairBuffers::Hy * a.stride;
+  double* __restrict hzA = a.out + PairBuffers::Hz * a.stride;
+  double* __restrict fxA = a.out + PairBuffers::Fx * a.stride;
+  double* __restrict fyA = a.out + PairBuffers::Fy * a.stride;
+  double* __restrict fzA = a.out + PairBuffers::Fz * a.stride;
+  double* __restrict tixA = a.out + PairBuffers::Tix * a.stride;
+  double* __restrict tiyA = a.out + PairBuffers::Tiy * a.stride;
+  double* __restrict tizA = a.out + PairBuffers::Tiz * a.stride;
+  double* __restrict tjxA = a.out + PairBuffers::Tjx * a.stride;
+  double* __restrict tjyA = a.out + PairBuffers::Tjy * a.stride;
+  double* __restrict tjzA = a.out + PairBuffers::Tjz * a.stride;
+  double* __restrict deltaA = a.out + PairBuffers::Delta * a.stride;
+  double* __restrict minRA = a.out + PairBuffers::MinR * a.stride;
+  const double dt = a.dt, mu = a.mu, knFixed = a.knFixed, ktFixed = a.ktFixed;
+  const double ktOverKn = a.ktOverKn, knPM = a.knPerMass, etaNPM = a.etaNPerMass;
+  const double etaTPM = a.etaTPerMass, etaNC = a.etaNCoef, etaTC = a.etaTCoef;
+#pragma omp simd
+for (int c = 0; c < m; ++c) {
+  const std::int32_t pi = slotI[c], pj = slotJ[c], k = slotK[c];
+  const double dx = P[4 * pi] - P[4 * pj], dy = P[4 * pi + 1] - P[4 * pj + 1];
+  const double dz = P[4 * pi + 2] - P[4 * pj + 2];
+  const double ri = P[4 * pi + 3], rj = P[4 * pj + 3];
+  const double rsum = ri + rj;
+  const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
+  const double invD = 1.0 / d;
+  const double nx = dx * invD, ny = dy * invD, nz = dz * invD;  // from j to i
+  const double delta = rsum - d;
+  // Levers to the contact point in the middle of the overlap.
+  const double li = ri - 0.5 * delta, lj = rj - 0.5 * delta;
+  const double sx = li * W[3 * pi] + lj * W[3 * pj];
+  const double sy = li * W[3 * pi + 1] + lj * W[3 * pj + 1];
+  const double sz = li * W[3 * pi + 2] + lj * W[3 * pj + 2];
+  // Relative surface velocity at the contact: v_i - v_j - (li w_i + lj w_j) x n.
+  const double vrx = V[3 * pi] - V[3 * pj] - (sy * nz - sz * ny);
+  const double vry = V[3 * pi + 1] - V[3 * pj + 1] - (sz * nx - sx * nz);
+  const double vrz = V[3 * pi + 2] - V[3 * pj + 2] - (sx * ny - sy * nx);
+  const double vn = vrx * nx + vry * ny + vrz * nz;
+  double kn, kt, etaN, etaT;
+  if constexpr (PerPair) {
+    const double mEff = PM[k];
+    kn = knPM * mEff;
+    kt = ktOverKn * kn;
+    etaN = etaNPM * mEff;
+    etaT = etaTPM * mEff;
+  } else {
+    kn = knFixed;
+    kt = ktFixed;
+    const double sm = PM[k];  // sqrt(mi mj / (mi + mj))
+    etaN = etaNC * sm;  // Table 1, m = mi mj / (mi + mj)
+    etaT = etaTC * sm;  // Table 1, m = (2/7) mi mj / (mi + mj)
+  }
+  double fn = kn * delta - etaN * vn;  // eq. 3, no attraction
+  fn = fn < 0.0 ? 0.0 : fn;
+  const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
+  double ftx, fty, ftz, hx = H[3 * k], hy = H[3 * k + 1], hz = H[3 * k + 2];
+  contact::tangentialForceSelect(hx, hy, hz, nx, ny, nz, vtx, vty, vtz, kt, etaT, mu * fn, dt,
+                                 ftx, fty, ftz);
+  hxA[c] = hx;
+  hyA[c] = hy;
+  hzA[c] = hz;
+  fxA[c] = fn * nx + ftx;
+  fyA[c] = fn * ny + fty;
+  fzA[c] = fn * nz + ftz;
+  // eq. 7 for both: T_i = (-li n) x F_t, T_j = (lj n) x (-F_t).
+  const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
+  tixA[c] = li * cx;
+  tiyA[c] = li * cy;
+  tizA[c] = li * cz;
+  tjxA[c] = lj * cx;
+  tjyA[c] = lj * cy;
+  tjzA[c] = lj * cz;
+  deltaA[c] = delta;
+  minRA[c] = std::min(ri, rj);
+}
+}
+
+// Runtime dispatch (GCC, x86-64, a build without -march): the same source for AVX-512, AVX2 and
+// the SSE2 baseline. -ffp-contract=off forbids FMA, and +, -, *, / and sqrt are correctly
+// rounded in every set, so all clones give the same bits.
+#if defined(DRUMSEG_ENGINE_CLONES) && defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__AVX2__)
+#define DRUMSEG_CONTACT_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define DRUMSEG_CONTACT_CLONES
+#endif
+
+DRUMSEG_CONTACT_CLONES void contactLawFixed(const ContactLawArgs& a, int m) { contactLawBody<false>(a, m); }
+DRUMSEG_CONTACT_CLONES void contactLawPerPair(const ContactLawArgs& a, int m) { contactLawBody<true>(a, m); }
+
 }  // namespace
 
 struct Simulation::Impl {
@@ -107,6 +223,7 @@ struct Simulation::Impl {
   std::vector<std::int32_t> indexOf;  // id -> internal index
   std::vector<double> x0;             // positions at the last rebuild (3 per particle)
   std::vector<double> wallXi;         // 3 walls x 3 doubles per particle
+  std::vector<std::uint8_t> wallMask; // bit w: the spring of wall w may be non-zero
 
   // Neighbour list (valid while listValid).
   std::vector<std::int32_t> nbrOffset;  // n + 1
@@ -124,6 +241,7 @@ struct Simulation::Impl {
   // Scratch reused across rebuilds (no allocation in the steady state).
   std::vector<std::int32_t> cellOf, cellStart, perm, histMapOffset, histMapPartner;
   std::vector<double> histMapXi, scratchD;
+  std::vector<std::uint8_t> scratchB;
   std::vector<std::int32_t> scratchI;
   std::vector<std::vector<std::int32_t>> slabNbr, slabCount;
   std::vector<std::vector<double>> slabHist;
@@ -266,6 +384,11 @@ struct Simulation::Impl {
     permute(invInertia, 1, scratchD);
     permute(sqrtMass, 1, scratchD);
     permute(wallXi, 3 * kWalls, scratchD);
+    {
+      scratchB.resize(np);
+      for (std::size_t i = 0; i < np; ++i) scratchB[i] = wallMask[perm[i]];
+      wallMask.swap(scratchB);
+    }
     if (recordWall) permute(wallRecord, 3 * kWalls, scratchD);
     {
       std::vector<Species> t(np);
@@ -386,9 +509,33 @@ struct Simulation::Impl {
 
   // ---------------------------------------------------------------- forces
 
+  // Gravity and the walls for particle i; initialises frc/trq. Most particles touch no wall,
+  // hold no wall spring and are inside the drum: gravity only, inline, with the same tests
+  // (the same expressions) as wallAndBody.
+  template <bool PerPair, bool Update, bool Record>
+  inline void bodyForce(std::size_t i, double R, double halfL) {
+    if constexpr (!Record) {
+      const double x = pr[4 * i], y = pr[4 * i + 1], z = pr[4 * i + 2], r = pr[4 * i + 3];
+      const double rho2 = x * x + y * y;
+      const double inner = R - r;
+      const bool busy = (rho2 > R * R) | (std::abs(z) > halfL) | (rho2 > inner * inner) |
+                        (r - (z + halfL) > 0.0) | (r - (halfL - z) > 0.0) |
+                        (Update && wallMask[i] != 0);
+      if (!busy) [[likely]] {
+        const double m = mass[i];
+        frc[3 * i] = m * gravity[0];
+        frc[3 * i + 1] = m * gravity[1];
+        frc[3 * i + 2] = m * gravity[2];
+        trq[3 * i] = trq[3 * i + 1] = trq[3 * i + 2] = 0.0;
+        return;
+      }
+    }
+    wallAndBody<PerPair, Update, Record>(i);
+  }
+
   // Gravity and the three walls for particle i; initialises frc/trq.
   template <bool PerPair, bool Update, bool Record>
-  void wallAndBody(std::size_t i) {
+  [[gnu::noinline]] void wallAndBody(std::size_t i) {
     const double R = params.drum.radius_m, halfL = 0.5 * params.drum.length_m;
     const double dt = params.integration.dt_s;
     const double x = pr[4 * i], y = pr[4 * i + 1], z = pr[4 * i + 2], r = pr[4 * i + 3];
@@ -412,6 +559,7 @@ struct Simulation::Impl {
     if (rho2 > R * R || std::abs(z) > halfL) {
       record(2, idOf[i], -1, std::sqrt(rho2), std::abs(z));
     }
+    std::uint8_t mask = wallMask[i];
     const double limit = params.integration.maxOverlapFraction * r;
     for (int w = 0; w < kWalls; ++w) {
       double delta, nx, ny, nz;
@@ -419,7 +567,10 @@ struct Simulation::Impl {
       if (w == 0) {
         const double inner = R - r;
         if (!(rho2 > inner * inner)) {
-          if constexpr (Update) wallXi[9 * i] = wallXi[9 * i + 1] = wallXi[9 * i + 2] = 0.0;
+          if constexpr (Update) {
+            wallXi[9 * i] = wallXi[9 * i + 1] = wallXi[9 * i + 2] = 0.0;
+            mask &= ~1u;
+          }
           if constexpr (Record) wallRecord[9 * i] = wallRecord[9 * i + 1] = wallRecord[9 * i + 2] = 0.0;
           continue;
         }
@@ -433,7 +584,10 @@ struct Simulation::Impl {
       } else {
         delta = w == 1 ? r - (z + halfL) : r - (halfL - z);
         if (!(delta > 0.0)) {
-          if constexpr (Update) wallXi[9 * i + 3 * w] = wallXi[9 * i + 3 * w + 1] = wallXi[9 * i + 3 * w + 2] = 0.0;
+          if constexpr (Update) {
+            wallXi[9 * i + 3 * w] = wallXi[9 * i + 3 * w + 1] = wallXi[9 * i + 3 * w + 2] = 0.0;
+            mask &= ~(1u << w);
+          }
           if constexpr (Record) wallRecord[9 * i + 3 * w] = wallRecord[9 * i + 3 * w + 1] = wallRecord[9 * i + 3 * w + 2] = 0.0;
           continue;
         }
@@ -460,6 +614,7 @@ struct Simulation::Impl {
       double ftx, fty, ftz;
       contact::tangentialForce<Update>(&wallXi[9 * i + 3 * w], nx, ny, nz, vtx, vty, vtz, kt, etaT,
                                        mu * fn, dt, ftx, fty, ftz);
+      if constexpr (Update) mask |= 1u << w;
       fx += fn * nx + ftx;
       fy += fn * ny + fty;
       fz += fn * nz + ftz;
@@ -479,6 +634,7 @@ struct Simulation::Impl {
     trq[3 * i] = tx;
     trq[3 * i + 1] = ty;
     trq[3 * i + 2] = tz;
+    wallMask[i] = mask;
   }
 
   // Pair forces of the particles of slab s (writes slabs s and s+1), in chunks of particles
@@ -491,25 +647,38 @@ struct Simulation::Impl {
   //     sum is formed in the same order as a plain loop over the list would form it.
   template <bool PerPair, bool Update>
   void pairSlab(int s, PairBuffers& b) {
-    const double dt = params.integration.dt_s;
-    const double mu = params.material.muParticle;
     const double overlapFraction = params.integration.maxOverlapFraction;
-    const double knFixed = params.contact.kn_Npm, ktFixed = params.contact.kt_Npm;
-    const double ktOverKn = params.contact.ktOverKn;
-    const double knPM = knPerMass, etaNPM = etaNPerMass, etaTPM = etaTPerMass;
-    const double etaNC = etaNCoef, etaTC = etaTCoef;
     std::int32_t* __restrict slotK = b.k.data();
     std::int32_t* __restrict slotI = b.i.data();
+    std::int32_t* __restrict slotJ = b.j.data();
     std::int32_t* __restrict clear = b.clear.data();
     const double* __restrict P = pr.data();
-    const double* __restrict V = vel.data();
-    const double* __restrict W = omg.data();
-    const double* __restrict PM = pairMass.data();
     const std::int32_t* __restrict NB = nbr.data();
     const std::int32_t* __restrict OFF = nbrOffset.data();
     double* __restrict H = hist.data();
     double* __restrict F = frc.data();
     double* __restrict T = trq.data();
+    ContactLawArgs law;
+    law.P = P;
+    law.V = vel.data();
+    law.W = omg.data();
+    law.PM = pairMass.data();
+    law.H = H;
+    law.slotI = slotI;
+    law.slotJ = slotJ;
+    law.slotK = slotK;
+    law.out = b.field(0);
+    law.stride = b.capacity;
+    law.dt = params.integration.dt_s;
+    law.mu = params.material.muParticle;
+    law.knFixed = params.contact.kn_Npm;
+    law.ktFixed = params.contact.kt_Npm;
+    law.ktOverKn = params.contact.ktOverKn;
+    law.knPerMass = knPerMass;
+    law.etaNPerMass = etaNPerMass;
+    law.etaTPerMass = etaTPerMass;
+    law.etaNCoef = etaNCoef;
+    law.etaTCoef = etaTCoef;
     const std::int32_t end = slabBegin[s + 1];
     std::int32_t i = slabBegin[s];
     double* __restrict hxA = b.field(PairBuffers::Hx);
@@ -526,7 +695,6 @@ struct Simulation::Impl {
     double* __restrict tjzA = b.field(PairBuffers::Tjz);
     double* __restrict deltaA = b.field(PairBuffers::Delta);
     double* __restrict minRA = b.field(PairBuffers::MinR);
-    std::int32_t* __restrict slotJ = b.j.data();
     while (i < end) {
       // Pass 1.
       const std::int32_t i0 = i;
@@ -550,65 +718,9 @@ struct Simulation::Impl {
       if constexpr (Update) {
         for (int q = 0; q < nClear; ++q) H[3 * clear[q]] = H[3 * clear[q] + 1] = H[3 * clear[q] + 2] = 0.0;
       }
-      // Pass 2: the same arithmetic, in the same order, as the scalar contact law.
-#pragma omp simd
-      for (int c = 0; c < m; ++c) {
-        const std::int32_t pi = slotI[c], pj = slotJ[c], k = slotK[c];
-        const double dx = P[4 * pi] - P[4 * pj], dy = P[4 * pi + 1] - P[4 * pj + 1];
-        const double dz = P[4 * pi + 2] - P[4 * pj + 2];
-        const double ri = P[4 * pi + 3], rj = P[4 * pj + 3];
-        const double rsum = ri + rj;
-        const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
-        const double invD = 1.0 / d;
-        const double nx = dx * invD, ny = dy * invD, nz = dz * invD;  // from j to i
-        const double delta = rsum - d;
-        // Levers to the contact point in the middle of the overlap.
-        const double li = ri - 0.5 * delta, lj = rj - 0.5 * delta;
-        const double sx = li * W[3 * pi] + lj * W[3 * pj];
-        const double sy = li * W[3 * pi + 1] + lj * W[3 * pj + 1];
-        const double sz = li * W[3 * pi + 2] + lj * W[3 * pj + 2];
-        // Relative surface velocity at the contact: v_i - v_j - (li w_i + lj w_j) x n.
-        const double vrx = V[3 * pi] - V[3 * pj] - (sy * nz - sz * ny);
-        const double vry = V[3 * pi + 1] - V[3 * pj + 1] - (sz * nx - sx * nz);
-        const double vrz = V[3 * pi + 2] - V[3 * pj + 2] - (sx * ny - sy * nx);
-        const double vn = vrx * nx + vry * ny + vrz * nz;
-        double kn, kt, etaN, etaT;
-        if constexpr (PerPair) {
-          const double mEff = PM[k];
-          kn = knPM * mEff;
-          kt = ktOverKn * kn;
-          etaN = etaNPM * mEff;
-          etaT = etaTPM * mEff;
-        } else {
-          kn = knFixed;
-          kt = ktFixed;
-          const double sm = PM[k];  // sqrt(mi mj / (mi + mj))
-          etaN = etaNC * sm;  // Table 1, m = mi mj / (mi + mj)
-          etaT = etaTC * sm;  // Table 1, m = (2/7) mi mj / (mi + mj)
-        }
-        double fn = kn * delta - etaN * vn;  // eq. 3, no attraction
-        fn = fn < 0.0 ? 0.0 : fn;
-        const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
-        double ftx, fty, ftz, hx = H[3 * k], hy = H[3 * k + 1], hz = H[3 * k + 2];
-        contact::tangentialForceSelect(hx, hy, hz, nx, ny, nz, vtx, vty, vtz, kt, etaT, mu * fn, dt,
-                                       ftx, fty, ftz);
-        hxA[c] = hx;
-        hyA[c] = hy;
-        hzA[c] = hz;
-        fxA[c] = fn * nx + ftx;
-        fyA[c] = fn * ny + fty;
-        fzA[c] = fn * nz + ftz;
-        // eq. 7 for both: T_i = (-li n) x F_t, T_j = (lj n) x (-F_t).
-        const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
-        tixA[c] = li * cx;
-        tiyA[c] = li * cy;
-        tizA[c] = li * cz;
-        tjxA[c] = lj * cx;
-        tjyA[c] = lj * cy;
-        tjzA[c] = lj * cz;
-        deltaA[c] = delta;
-        minRA[c] = std::min(ri, rj);
-      }
+      // Pass 2.
+      if constexpr (PerPair) contactLawPerPair(law, m);
+      else contactLawFixed(law, m);
       // Pass 3.
       int c = 0;
       for (std::int32_t p = i0; p < i; ++p) {
@@ -647,17 +759,15 @@ struct Simulation::Impl {
     }
   }
 
-  template <bool PerPair, bool Update, bool Record>
-  void computeForcesT() {
-    const std::int64_t np = static_cast<std::int64_t>(n());
-    if (Record) wallRecord.resize(9 * n(), 0.0);
+  // The pair loop over slabs in two colours (see the top of the file); frc/trq hold gravity and
+  // the walls already.
+  template <bool PerPair, bool Update>
+  void pairForces() {
     if (static_cast<int>(pairBuffers.size()) < threads) pairBuffers.resize(threads);
     for (auto& b : pairBuffers) b.ensure(maxRowEntries);
 #pragma omp parallel num_threads(threads)
     {
       PairBuffers& buffers = pairBuffers[omp_get_thread_num()];
-#pragma omp for schedule(static)
-      for (std::int64_t i = 0; i < np; ++i) wallAndBody<PerPair, Update, Record>(i);
       for (int colour = 0; colour < 2; ++colour) {
 #pragma omp for schedule(dynamic, 1)
         for (int s = colour; s < gridNx; s += 2) pairSlab<PerPair, Update>(s, buffers);
@@ -665,25 +775,38 @@ struct Simulation::Impl {
     }
   }
 
-  void computeForces(bool update) {
+  template <bool PerPair, bool Update, bool Record>
+  void computeForcesT() {
+    const std::int64_t np = static_cast<std::int64_t>(n());
+    const double R = params.drum.radius_m, halfL = 0.5 * params.drum.length_m;
+    if (Record) wallRecord.resize(9 * n(), 0.0);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::int64_t i = 0; i < np; ++i) bodyForce<PerPair, Update, Record>(i, R, halfL);
+    pairForces<PerPair, Update>();
+  }
+
+  // Forces at the current state with the history untouched (the first step, or after restore
+  // or a change of gravity).
+  void computeInitialForces() {
     if (!listValid) rebuild();
     const bool pp = perPairStiffness;
-    if (recordWall) {
-      if (pp) update ? computeForcesT<true, true, true>() : computeForcesT<true, false, true>();
-      else update ? computeForcesT<false, true, true>() : computeForcesT<false, false, true>();
-    } else {
-      if (pp) update ? computeForcesT<true, true, false>() : computeForcesT<true, false, false>();
-      else update ? computeForcesT<false, true, false>() : computeForcesT<false, false, false>();
-    }
+    if (recordWall) pp ? computeForcesT<true, false, true>() : computeForcesT<false, false, true>();
+    else pp ? computeForcesT<true, false, false>() : computeForcesT<false, false, false>();
     forcesValid = true;
   }
 
   // ---------------------------------------------------------------- integrator
 
-  void stepOnce() {
-    if (!forcesValid) computeForces(false);  // forces of the initial state, history untouched
+  // One velocity-Verlet step. The first half kick, the drift and the walls and gravity of the
+  // new positions are one pass over the particles (each particle's own data only); then the
+  // list is rebuilt if needed (it re-sorts those forces with the particles), the pairs, and the
+  // second half kick with the health check.
+  template <bool PerPair, bool Record>
+  void stepT() {
     const std::int64_t np = static_cast<std::int64_t>(n());
     const double dt = params.integration.dt_s, half = 0.5 * dt;
+    const double R = params.drum.radius_m, halfL = 0.5 * params.drum.length_m;
+    if (Record) wallRecord.resize(9 * n(), 0.0);
     double maxDisp2 = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : maxDisp2) num_threads(threads)
     for (std::int64_t i = 0; i < np; ++i) {
@@ -697,13 +820,14 @@ struct Simulation::Impl {
         disp2 += u * u;
       }
       maxDisp2 = std::max(maxDisp2, disp2);
+      bodyForce<PerPair, true, Record>(i, R, halfL);
     }
     ++stepCount;
     time_s = static_cast<double>(stepCount) * dt;
     angle_rad += omegaDrum_radps * dt;
     const double halfSkin = 0.5 * params.integration.skin_m;
     if (!listValid || maxDisp2 > halfSkin * halfSkin) rebuild();
-    computeForces(true);
+    pairForces<PerPair, true>();
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (std::int64_t i = 0; i < np; ++i) {
       const double a = half * invMass[i], b = half * invInertia[i];
@@ -715,6 +839,13 @@ struct Simulation::Impl {
       }
       if (!std::isfinite(sum)) record(3, idOf[i], -1, sum, 0.0);
     }
+  }
+
+  void stepOnce() {
+    if (!forcesValid) computeInitialForces();  // history untouched
+    const bool pp = perPairStiffness;
+    if (recordWall) pp ? stepT<true, true>() : stepT<false, true>();
+    else pp ? stepT<true, false>() : stepT<false, false>();
   }
 
   Health healthFromFlag() const {
@@ -921,6 +1052,7 @@ std::int64_t Simulation::addParticle(const Eigen::Vector3d& position, double rad
   s.trq.insert(s.trq.end(), {0.0, 0.0, 0.0});
   s.x0.insert(s.x0.end(), {position.x(), position.y(), position.z()});
   s.wallXi.insert(s.wallXi.end(), 9, 0.0);
+  s.wallMask.push_back(0);
   if (s.recordWall) s.wallRecord.insert(s.wallRecord.end(), 9, 0.0);
   s.mass.push_back(m);
   s.invMass.push_back(1.0 / m);
@@ -1070,6 +1202,11 @@ void Simulation::restore(const std::vector<std::uint8_t>& bytes) {
                                                      t.hist.size() != 3 * t.nbr.size() ||
                                                      static_cast<int>(t.slabBegin.size()) != t.gridNx + 1)))
     throw std::invalid_argument("checkpoint: inconsistent sizes");
+  t.wallMask.assign(np, 0);
+  for (std::size_t i = 0; i < np; ++i)
+    for (int w = 0; w < kWalls; ++w)
+      for (int d = 0; d < 3; ++d)
+        if (t.wallXi[9 * i + 3 * w + d] != 0.0) t.wallMask[i] |= static_cast<std::uint8_t>(1u << w);
   t.sqrtMass.resize(np);
   for (std::size_t i = 0; i < np; ++i) t.sqrtMass[i] = std::sqrt(t.mass[i]);
   if (t.listValid) t.computePairMass();
@@ -1085,7 +1222,7 @@ std::size_t Simulation::memoryBytes() const {
   auto b = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
   std::size_t total = b(s.pr) + b(s.vel) + b(s.omg) + b(s.frc) + b(s.trq) + b(s.mass) +
                       b(s.invMass) + b(s.invInertia) + b(s.sqrtMass) + b(s.pairMass) + b(s.species) + b(s.idOf) + b(s.indexOf) +
-                      b(s.x0) + b(s.wallXi) + b(s.nbrOffset) + b(s.nbr) + b(s.hist) +
+                      b(s.x0) + b(s.wallXi) + b(s.wallMask) + b(s.scratchB) + b(s.nbrOffset) + b(s.nbr) + b(s.hist) +
                       b(s.slabBegin) + b(s.cellOf) + b(s.cellStart) + b(s.perm) +
                       b(s.histMapOffset) + b(s.histMapPartner) + b(s.histMapXi) + b(s.scratchD) +
                       b(s.scratchI) + b(s.wallRecord);
