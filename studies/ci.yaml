@@ -6,10 +6,12 @@
 #     beads instead of ~150k); the beads are the paper's;
 #   - speeds Froude-scaled from the paper's 4 and 56 rpm (rpm x sqrt(0.1 / 0.015) = 10.3 and
 #     144.6 rpm), so each run sits in the paper run's flow regime;
-#   - 2 revolutions with 10 frames each (the paper watches ten and more), settling capped at
-#     0.5 s simulated per phase.
+#   - 1.5 revolutions with 10 frames each (the paper watches ten and more), settling capped at
+#     0.5 s simulated per phase. Measured: the four runs took 4m52s with make -j2 for 2
+#     revolutions on this 2-core machine under a load of ~4.5 (other builds), ~2.5e6
+#     particle-steps/s per run; 1.5 revolutions cut that by a quarter.
 study: ci
-description: "CI: 2 speeds x 2 volume ratios, 15 mm drum, 2 revolutions"
+description: "CI: 2 speeds x 2 volume ratios, 15 mm drum, 1.5 revolutions"
 
 drum:
   radius_m: 0.015
@@ -43,14 +45,14 @@ fill:
   max_settle_time_s: 0.5
 
 run:
-  revolutions: 2
+  revolutions: 1.5
   frames_per_revolution: 10
   checkpoint_every_revolutions: 0.5
 
 analysis:
   cell_size_m: 0.004          # about 10 cells across the bed of this small drum
   min_occupancy: 5
-  steady_state_revolutions: 1
+  steady_state_revolutions: 0.5
 
 matrix:
   drum.paper_rpm: [4, 56]

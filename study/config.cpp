@@ -253,7 +253,7 @@ std::string suggestion(const std::string& key) {
   if (!section.empty() && isSection(section)) {
     s += "; keys in '" + section + "':";
     for (const auto& d : schema())
-      if (d.key.compare(0, section.size() + 1, section + ".") == 0) s += " " + d.key.substr(section.size() + 1);
+      if (d.key.compare(0, section.size() + 1, section + ".") == 0) s.append(" ").append(d.key, section.size() + 1);
   }
   return s;
 }
@@ -398,7 +398,7 @@ void flattenSection(const YAML::Node& n, const std::string& prefix, const std::s
       } else if (!v.IsNull()) {
         std::string keys;
         for (const auto& d : schema())
-          if (d.key.compare(0, key.size() + 1, key + ".") == 0) keys += " " + d.key.substr(key.size() + 1);
+          if (d.key.compare(0, key.size() + 1, key + ".") == 0) keys.append(" ").append(d.key, key.size() + 1);
         pr.add(locOf(v, file).str() + ": key '" + key + "' = " + nodeText(v) + ": expected a mapping with keys:" + keys);
       }
     } else {
@@ -722,9 +722,10 @@ StudySpec loadStudy(const std::string& path) {
       // Named by the value, not by how it was written: 1/3 and 0.3333333333333333 are one run.
       const std::string shown = shortValue(p);
       std::string tag = sanitize(lastComponent(matrix[k].first) + shown);
-      prefix += (prefix.empty() ? "" : "-") + tag;
-      if (p.def->scope == Scope::Bed) bedPrefix += (bedPrefix.empty() ? "" : "-") + tag;
-      label += (label.empty() ? "" : " ") + lastComponent(matrix[k].first) + "=" + shown;
+      // (append() rather than + : GCC 12 warns falsely on `"x" + std::string`, bug 105329)
+      prefix.append(prefix.empty() ? "" : "-").append(tag);
+      if (p.def->scope == Scope::Bed) bedPrefix.append(bedPrefix.empty() ? "" : "-").append(tag);
+      label.append(label.empty() ? "" : " ").append(lastComponent(matrix[k].first)).append("=").append(shown);
     }
     RunSpec r = resolve(values, FileKind::Study, path, pr);
     r.study = study.name;

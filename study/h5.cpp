@@ -180,17 +180,12 @@ Handle openGroup(hid_t loc, const std::string& path) {
 
 bool exists(hid_t loc, const std::string& path) {
   quiet();
-  std::string sofar;
-  std::stringstream ss(path);
-  for (std::string part; std::getline(ss, part, '/');) {
-    if (part.empty()) {
-      if (sofar.empty()) sofar = "/";
-      continue;
-    }
-    sofar += (sofar.empty() || sofar == "/" ? "" : "/") + part;
-    if (H5Lexists(loc, sofar.c_str(), H5P_DEFAULT) <= 0) return false;
+  // H5Lexists needs every parent to exist, so check a, a/b, a/b/c in turn.
+  for (std::size_t end = path.find('/', 1);; end = path.find('/', end + 1)) {
+    const std::string prefix = path.substr(0, end);
+    if (!prefix.empty() && prefix != "/" && H5Lexists(loc, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (end == std::string::npos) return true;
   }
-  return true;
 }
 
 void writeDoubles(hid_t loc, const std::string& name, std::span<const double> data, std::vector<hsize_t> dims,

@@ -57,8 +57,9 @@ void Progress::update(std::int64_t runStep, bool force) {
     std::cerr << "\r[" << std::string(filled, '#') << std::string(width - filled, '-') << "] " << line() << "  "
               << std::flush;
   }
-  if (force || std::chrono::duration<double>(now - lastLine_).count() >= lineInterval_s_) {
+  if ((force && step_ != lastLineStep_) || std::chrono::duration<double>(now - lastLine_).count() >= lineInterval_s_) {
     lastLine_ = now;
+    lastLineStep_ = step_;
     log_ << utcNow() << "  progress " << line() << "\n" << std::flush;
     if (!bar_) console_ << utcNow() << "  progress " << line() << "\n" << std::flush;
   }

@@ -25,7 +25,7 @@ class Progress {
 
  private:
   double particles_, dt_s_, rpm_, lineInterval_s_;
-  std::int64_t total_, firstStep_ = -1, step_ = 0;
+  std::int64_t total_, firstStep_ = -1, step_ = 0, lastLineStep_ = -1;
   bool bar_;
   std::ostream& log_;
   std::ostream& console_;

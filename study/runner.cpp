@@ -1,7 +1,6 @@
 #include "study/runner.h"
 
 #include <fcntl.h>
-#include <omp.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -445,7 +444,7 @@ RunOutcome executeRun(const std::string& paramsPath, const RunOptions& options, 
     prov.startTime = ck.startTime;
     prov.endTime = utcNow();
     prov.resumed = ck.resumed;
-    prov.threads = spec.sim.integration.threads > 0 ? spec.sim.integration.threads : omp_get_max_threads();
+    prov.threads = sim.threads();  // integration.threads resolved (0 = all cores)
     std::ifstream journal(journalPath, std::ios::binary);
     writeRunFile(h5Path.string(), meta, prov, static_cast<std::size_t>(sched.frames), [&](std::size_t, FrameRecord& r) {
       journal.read(buf.data(), static_cast<std::streamsize>(rec));
