@@ -125,6 +125,40 @@ TEST(Runner, FailuresLeaveAMarkerWithTheReason) {
   EXPECT_NE(formatStatusTable(states).find("FAILED: "), std::string::npos);
 }
 
+TEST(Runner, HealthFailureKeepsTheLastCheckpointAndRepeatsExactly) {
+  // An overlap limit of 0.04 of the smaller radius is crossed once the 120 rpm drum shakes
+  // the bed up (near run step 5000 with the engine of this writing, after the checkpoint at
+  // frame 4); the failure is deterministic, so a rerun resumes and fails at the same step.
+  ScratchDir d("health");
+  writeText(d.file("tiny.yaml"),
+            "study: tiny\n"
+            "drum: {radius_m: 0.008, length_m: 0.003}\n"
+            "integration: {threads: 1, max_overlap_fraction: 0.04}\n"
+            "fill: {seed: 3, max_settle_time_s: 0.3}\n"
+            "run: {revolutions: 0.3, frames_per_revolution: 20, checkpoint_every_revolutions: 0.1}\n"
+            "matrix:\n  drum.rpm: [120]\n");
+  std::ostringstream log;
+  const PlanResult p = plan(d, "o", log);
+  const RunSpec& run = p.study.runs[0];
+  makeBed((p.outDir / "beds" / (run.bedId + ".yaml")).string(), log);
+  RunOptions opt;
+  opt.progressBar = 0;
+  const auto dir = runDirectory(p.outDir, run.id);
+  ASSERT_EQ(executeRun((dir / "params.yaml").string(), opt, log), RunOutcome::Failed);
+  const std::string why = readText((dir / "failed").string());
+  EXPECT_NE(why.find("engine health check at run step "), std::string::npos) << why;
+  EXPECT_NE(why.find("overlaps"), std::string::npos) << why;
+  EXPECT_NE(readText((dir / "log.txt").string()).find("FAILED: engine health check"), std::string::npos);
+  EXPECT_EQ(studyStatus(p.study, p.outDir)[0].state, "failed");
+  EXPECT_FALSE(std::filesystem::exists(dir / "run.h5"));
+  const bool hadCheckpoint = std::filesystem::exists(dir / "checkpoint.bin");
+  ASSERT_EQ(executeRun((dir / "params.yaml").string(), opt, log), RunOutcome::Failed);
+  EXPECT_EQ(readText((dir / "failed").string()), why);  // same step, same particles
+  if (hadCheckpoint) {
+    EXPECT_NE(readText((dir / "log.txt").string()).find("resuming from checkpoint"), std::string::npos);
+  }
+}
+
 TEST(Plan, WritesMakeTargetsAndRewritesOnlyChangedFiles) {
   ScratchDir d("plan");
   writeText(d.file("tiny.yaml"), std::string(kTiny) + "  fill.volume_ratio: [1, 1/2]\n");
