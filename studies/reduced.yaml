@@ -13,8 +13,10 @@
 #     revolution (paper section 4.1), so the steady-state index is reached; the ten-revolution
 #     sun pattern of Fig. 5 is a paper-size result.
 #   - Settling capped at 1 s simulated per phase (the beds here settle in ~0.2 s).
-# Cost (printed by `drumseg plan`): ~2.5e10 particle-steps, i.e. ~40 minutes on 2 cores at
-# 5e6 particle-steps/s per core; the slowest single run (2 rpm, ratio 1) takes ~17 minutes.
+# Cost (printed by `drumseg plan`): 2.4e10 particle-steps in runs (+ at most 6e8 settling),
+# i.e. ~41 minutes on 2 cores at the assumed 5e6 particle-steps/s per core, ~30 minutes at the
+# 6.9e6 measured on a settled ci.yaml bed (engine of 2026-12-14, one thread); the slowest
+# single run (2 rpm, ratio 1: 2.0e6 steps x 2581 beads) takes ~13-17 minutes of that.
 study: reduced
 description: "7 speeds x 3 ratios, 40 x 4 mm drum, Froude-scaled speeds, 3 revolutions"
 

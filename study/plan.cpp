@@ -72,10 +72,12 @@ double calibrateEngine(const RunSpec& run, const fs::path& bedPath, int steps, s
     sim.restore(readBedFile(bedPath.string()).state);
     how = "its settled bed " + bedPath.filename().string();
   } else {
-    // A cubic lattice of small beads (mean size) in the lower half of the drum, spacing 1.02
-    // diameters: within ~100 steps gravity closes the gaps, then it has bed-like contacts.
+    // A cubic lattice of small beads (mean size) in the lower half of the drum, spacing 0.999
+    // diameters, so every bead touches its six neighbours. Measured on ci.yaml it runs ~3x
+    // faster than the settled bi-disperse bed: an upper bound, re-measured on the bed once one
+    // exists (planStudy does that by itself).
     const double rSmall = 0.25 * (p.small.dMin_m + p.small.dMax_m);
-    const double a = 1.02 * p.small.dMax_m;
+    const double a = 0.999 * 2.0 * rSmall;
     const double R = p.drum.radius_m - a, halfL = 0.5 * p.drum.length_m - 0.51 * p.small.dMax_m;
     const auto [nBig, nSmall] = beadCounts(run.sim, run.fill);
     const long want = std::min<long>(nBig + nSmall, 20000);
@@ -87,8 +89,7 @@ double calibrateEngine(const RunSpec& run, const fs::path& bedPath, int steps, s
           sim.addParticle(Eigen::Vector3d(x, y, z), rSmall, Species::Small);
           ++placed;
         }
-    how = "a lattice of " + std::to_string(placed) + " small beads settling under gravity (no settled bed yet)";
-    sim.step(100);
+    how = "a touching lattice of " + std::to_string(placed) + " small beads (no settled bed yet: an upper bound)";
   }
   sim.setRpm(run.sim.drum.rpm);
   sim.step(20);  // neighbour lists built outside the timing
@@ -176,16 +177,19 @@ PlanResult planStudy(const std::string& studyPath, const fs::path& outDirIn, con
   // Cost estimate from a measured (or stored, or assumed) engine speed.
   const fs::path speedFile = outDir / "engine_speed.txt";
   auto stored = readKeyValues(speedFile);
-  const bool haveStored = stored.count("particle_steps_per_s_per_core") && stored["engine_version"] == engineVersion();
+  const RunSpec& first = st.runs.front();
+  const bool bedNow = fs::exists(bedFilePath(outDir, first.bedId));
+  // A stored lattice measurement is replaced by one on the bed as soon as the bed exists.
+  const bool haveStored = stored.count("particle_steps_per_s_per_core") && stored["engine_version"] == engineVersion() &&
+                          !(bedNow && stored["source"] == "lattice");
   if (options.calibrate == 1 || (options.calibrate == -1 && !haveStored)) {
     std::string how;
-    const RunSpec& first = st.runs.front();
     const double speed = calibrateEngine(first, bedFilePath(outDir, first.bedId), options.calibrationSteps, how);
     res.cost.particleStepsPerCoreSecond = speed;
     res.cost.speedSource = "measured now (" + how + ")";
     std::ostringstream s;
     s << "particle_steps_per_s_per_core " << speed << "\nengine_version " << engineVersion() << "\nmeasured "
-      << utcNow() << "\nhow " << how << "\n";
+      << utcNow() << "\nsource " << (bedNow ? "bed" : "lattice") << "\nhow " << how << "\n";
     writeIfChanged(speedFile, s.str());
   } else if (haveStored) {
     res.cost.particleStepsPerCoreSecond = std::stod(stored["particle_steps_per_s_per_core"]);

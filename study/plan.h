@@ -22,7 +22,8 @@ struct PlanOptions {
   std::string drumsegPath;  // the command study.mk calls (absolute); default: this executable
   // Engine speed for the estimate: 1 = measure now (a few hundred steps), 0 = use the stored
   // measurement DIR/engine_speed.txt or, without one, an assumed 5e6 particle-steps/s per core;
-  // -1 = measure only if nothing is stored.
+  // -1 = measure only if nothing is stored, or if the stored one was on a lattice (upper bound)
+  // and the first run's bed exists now.
   int calibrate = -1;
   int calibrationSteps = 300;
 };
