@@ -294,10 +294,19 @@ RunOutcome executeRun(const std::string& paramsPath, const RunOptions& options, 
       Checkpoint c;
       if (decode(readAll(ckptPath), c) && c.runId == spec.id && fs::exists(journalPath) &&
           fs::file_size(journalPath) >= static_cast<std::uintmax_t>(c.frames) * recordBytes(bed.report.nBig + bed.report.nSmall)) {
-        ck = c;
-        sim.restore(ck.state);
-        frame = ck.frames;
-        resumed = true;
+        try {
+          sim.restore(c.state);
+          ck = c;
+          frame = ck.frames;
+          resumed = true;
+        } catch (const std::exception& e) {
+          // E.g. a checkpoint of an engine build whose state layout differs.
+          log.line("run " + spec.id + ": checkpoint " + ckptPath.string() + " does not restore (" + e.what() +
+                   "); starting again from the bed");
+          sim = Simulation(bedParams(spec));
+        }
+      }
+      if (resumed) {
         const double rev = static_cast<double>(frame - 1) / spec.run.framesPerRevolution;
         ck.resumed += (ck.resumed.empty() ? "" : "; ") + utcNow() + " from checkpoint at frame " +
                       std::to_string(frame - 1) + " (revolution " + formatNumber(rev) + ") on " + hostName();

@@ -102,6 +102,20 @@ TEST(Runner, InterruptedRunResumesBitwiseIdentical) {
   EXPECT_EQ(studyStatus(b.study, b.outDir)[0].state, "done");
   // Run again: nothing to do.
   EXPECT_EQ(executeRun(paramsB, opt, log), RunOutcome::Done);
+
+  // C: killed, then its checkpoint corrupted: it starts again from the bed, same result.
+  const PlanResult c = plan(d, "c", log);
+  std::filesystem::copy_file(bedFilePath(a.outDir, run.bedId), bedFilePath(c.outDir, run.bedId));
+  const auto dirC = runDirectory(c.outDir, run.id);
+  opt.stopAfterFrames = 4;
+  ASSERT_EQ(executeRun((dirC / "params.yaml").string(), opt, log), RunOutcome::Stopped);
+  std::string ckpt = readText((dirC / "checkpoint.bin").string());
+  ckpt[ckpt.size() / 2] ^= 0x5a;
+  writeText((dirC / "checkpoint.bin").string(), ckpt);
+  opt.stopAfterFrames = -1;
+  ASSERT_EQ(executeRun((dirC / "params.yaml").string(), opt, log), RunOutcome::Done);
+  EXPECT_NE(readText((dirC / "log.txt").string()).find("is unusable"), std::string::npos);
+  EXPECT_EQ(datasetsOf(h5A), datasetsOf((dirC / "run.h5").string()));
 }
 
 TEST(Runner, FailuresLeaveAMarkerWithTheReason) {
