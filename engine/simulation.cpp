@@ -37,6 +37,8 @@ namespace drumseg {
 namespace {
 
 constexpr int kWalls = 3;  // cylinder, back (z = -L/2), front (z = +L/2)
+// Particle record layout (Simulation::Impl::kin): x y z r | v | w | F | T, 16 doubles.
+constexpr int kStride = 16, kVel = 4, kOmg = 7, kFrc = 10, kTrq = 13;
 
 std::string fmt(double v) {
   std::ostringstream s;
@@ -64,6 +66,7 @@ struct PairBuffers {
   std::size_t capacity = 0;           // slots per field
   std::vector<double> data;
   std::vector<std::int32_t> k, i, j, clear;
+  std::vector<double> acc;  // 6 per particle of a chunk: its own force and torque sums
   void ensure(int maxRowEntries) {
     const std::size_t want = kChunk + static_cast<std::size_t>(maxRowEntries);
     if (want <= capacity) return;
@@ -73,6 +76,7 @@ struct PairBuffers {
     i.assign(capacity, 0);
     j.assign(capacity, 0);
     clear.assign(capacity, 0);
+    acc.assign(6 * static_cast<std::size_t>(kChunk), 0.0);
   }
   double* field(int q) { return data.data() + q * capacity; }
 };
@@ -124,9 +128,9 @@ template <bool PerPair>
 #pragma omp simd
 for (int c = 0; c < m; ++c) {
   const std::int32_t pi = slotI[c], pj = slotJ[c], k = slotK[c];
-  const double dx = P[4 * pi] - P[4 * pj], dy = P[4 * pi + 1] - P[4 * pj + 1];
-  const double dz = P[4 * pi + 2] - P[4 * pj + 2];
-  const double ri = P[4 * pi + 3], rj = P[4 * pj + 3];
+  const double dx = P[kStride * pi] - P[kStride * pj], dy = P[kStride * pi + 1] - P[kStride * pj + 1];
+  const double dz = P[kStride * pi + 2] - P[kStride * pj + 2];
+  const double ri = P[kStride * pi + 3], rj = P[kStride * pj + 3];
   const double rsum = ri + rj;
   const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
   const double invD = 1.0 / d;
@@ -134,13 +138,13 @@ for (int c = 0; c < m; ++c) {
   const double delta = rsum - d;
   // Levers to the contact point in the middle of the overlap.
   const double li = ri - 0.5 * delta, lj = rj - 0.5 * delta;
-  const double sx = li * W[3 * pi] + lj * W[3 * pj];
-  const double sy = li * W[3 * pi + 1] + lj * W[3 * pj + 1];
-  const double sz = li * W[3 * pi + 2] + lj * W[3 * pj + 2];
+  const double sx = li * W[kStride * pi] + lj * W[kStride * pj];
+  const double sy = li * W[kStride * pi + 1] + lj * W[kStride * pj + 1];
+  const double sz = li * W[kStride * pi + 2] + lj * W[kStride * pj + 2];
   // Relative surface velocity at the contact: v_i - v_j - (li w_i + lj w_j) x n.
-  const double vrx = V[3 * pi] - V[3 * pj] - (sy * nz - sz * ny);
-  const double vry = V[3 * pi + 1] - V[3 * pj + 1] - (sz * nx - sx * nz);
-  const double vrz = V[3 * pi + 2] - V[3 * pj + 2] - (sx * ny - sy * nx);
+  const double vrx = V[kStride * pi] - V[kStride * pj] - (sy * nz - sz * ny);
+  const double vry = V[kStride * pi + 1] - V[kStride * pj + 1] - (sz * nx - sx * nz);
+  const double vrz = V[kStride * pi + 2] - V[kStride * pj + 2] - (sx * ny - sy * nx);
   const double vn = vrx * nx + vry * ny + vrz * nz;
   double kn, kt, etaN, etaT;
   if constexpr (PerPair) {
@@ -193,6 +197,115 @@ for (int c = 0; c < m; ++c) {
 DRUMSEG_CONTACT_CLONES void contactLawFixed(const ContactLawArgs& a, int m) { contactLawBody<false>(a, m); }
 DRUMSEG_CONTACT_CLONES void contactLawPerPair(const ContactLawArgs& a, int m) { contactLawBody<true>(a, m); }
 
+// Pass 1 of the pair loop over the list entries k0..k1-1: the distance test, branch-free. Every
+// entry is written to the next contact slot, which is kept (m advances) when the spheres
+// touch; the other entries are listed in `clear` (their springs are reset). Returns m.
+inline int distancePass(const double* __restrict P, const std::int32_t* __restrict row,
+                        const std::int32_t* __restrict nb, std::int32_t k0, std::int32_t k1,
+                        std::int32_t* __restrict slotK, std::int32_t* __restrict slotI,
+                        std::int32_t* __restrict slotJ, std::int32_t* __restrict clear,
+                        int& nClearOut) {
+  int m = 0, nClear = 0;
+  for (std::int32_t k = k0; k < k1; ++k) {
+    const std::int32_t pi = row[k], j = nb[k];
+    const double dx = P[kStride * pi] - P[kStride * j], dy = P[kStride * pi + 1] - P[kStride * j + 1];
+    const double dz = P[kStride * pi + 2] - P[kStride * j + 2];
+    const double rsum = P[kStride * pi + 3] + P[kStride * j + 3];
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    slotK[m] = k;
+    slotI[m] = pi;
+    slotJ[m] = j;
+    clear[nClear] = k;
+    const bool touch = d2 < rsum * rsum;
+    m += touch;
+    nClear += !touch;
+  }
+  nClearOut = nClear;
+  return m;
+}
+
+inline bool anyOverlap(const double* __restrict delta, const double* __restrict minR,
+                       double fraction, int m) {
+  bool any = false;
+  for (int c = 0; c < m; ++c) any |= delta[c] > fraction * minR[c];
+  return any;
+}
+
+// Pass 3: forces and torques back to the particles, springs back to the list. Particle i's own
+// sums run over its contacts in list order, starting from zero, and are added to its record
+// after the chunk; j's share is subtracted in list order. Segmented sums without a branch:
+// `acc` restarts at each new i and its running value is stored for i (the last store wins).
+// Since j > i for every entry, this is the order of the plain loop
+//   for i: { for k: { fi += f; F[j] -= f; }  F[i] += fi; }
+template <bool Update>
+inline void scatterOut(const std::int32_t* __restrict slotI, const std::int32_t* __restrict slotJ,
+                       const std::int32_t* __restrict slotK, const double* __restrict out,
+                       std::size_t stride, double* __restrict acc, int m, std::int32_t i0, int nParticles,
+                       double* __restrict K, double* __restrict H) {
+  const double* __restrict fx = out + PairBuffers::Fx * stride;
+  const double* __restrict fy = out + PairBuffers::Fy * stride;
+  const double* __restrict fz = out + PairBuffers::Fz * stride;
+  const double* __restrict tix = out + PairBuffers::Tix * stride;
+  const double* __restrict tiy = out + PairBuffers::Tiy * stride;
+  const double* __restrict tiz = out + PairBuffers::Tiz * stride;
+  const double* __restrict tjx = out + PairBuffers::Tjx * stride;
+  const double* __restrict tjy = out + PairBuffers::Tjy * stride;
+  const double* __restrict tjz = out + PairBuffers::Tjz * stride;
+  const double* __restrict hx = out + PairBuffers::Hx * stride;
+  const double* __restrict hy = out + PairBuffers::Hy * stride;
+  const double* __restrict hz = out + PairBuffers::Hz * stride;
+  for (int q = 0; q < 6 * nParticles; ++q) acc[q] = 0.0;
+  double ax = 0, ay = 0, az = 0, bx = 0, by = 0, bz = 0;
+  std::int32_t prev = -1;
+  for (int c = 0; c < m; ++c) {
+    const std::int32_t p = slotI[c], j = slotJ[c];
+    const bool same = p == prev;
+    prev = p;
+    ax = (same ? ax : 0.0) + fx[c];
+    ay = (same ? ay : 0.0) + fy[c];
+    az = (same ? az : 0.0) + fz[c];
+    bx = (same ? bx : 0.0) - tix[c];
+    by = (same ? by : 0.0) - tiy[c];
+    bz = (same ? bz : 0.0) - tiz[c];
+    double* a = acc + 6 * (p - i0);
+    a[0] = ax;
+    a[1] = ay;
+    a[2] = az;
+    a[3] = bx;
+    a[4] = by;
+    a[5] = bz;
+    double* kj = K + kStride * j;
+    kj[kFrc] -= fx[c];
+    kj[kFrc + 1] -= fy[c];
+    kj[kFrc + 2] -= fz[c];
+    kj[kTrq] -= tjx[c];
+    kj[kTrq + 1] -= tjy[c];
+    kj[kTrq + 2] -= tjz[c];
+    if constexpr (Update) {
+      const std::int32_t k = slotK[c];
+      H[3 * k] = hx[c];
+      H[3 * k + 1] = hy[c];
+      H[3 * k + 2] = hz[c];
+    }
+  }
+  for (int q = 0; q < nParticles; ++q) {
+    double* ki = K + kStride * (i0 + q);
+    const double* a = acc + 6 * q;
+    ki[kFrc] += a[0];
+    ki[kFrc + 1] += a[1];
+    ki[kFrc + 2] += a[2];
+    ki[kTrq] += a[3];
+    ki[kTrq + 1] += a[4];
+    ki[kTrq + 2] += a[5];
+  }
+}
+
+template <bool Update>
+inline void scatterPass(PairBuffers& b, int m, std::int32_t i0, int nParticles, double* K, double* H) {
+  scatterOut<Update>(b.i.data(), b.j.data(), b.k.data(), b.field(0), b.capacity, b.acc.data(), m, i0,
+                     nParticles, K, H);
+}
+
 }  // namespace
 
 struct Simulation::Impl {
@@ -211,11 +324,10 @@ struct Simulation::Impl {
   bool perPairStiffness = false;
 
   // Particles, internal order.
-  std::vector<double> pr;      // x, y, z, radius (4 per particle)
-  std::vector<double> vel;     // 3 per particle
-  std::vector<double> omg;     // 3 per particle
-  std::vector<double> frc;     // 3 per particle, last force incl. gravity
-  std::vector<double> trq;     // 3 per particle
+  // One 128-byte record per particle (two cache lines) with all the pair loop and the
+  // integrator read and write: x, y, z, radius, velocity, angular velocity, force (incl.
+  // gravity) and torque of the last step; offsets kVel, kOmg, kFrc, kTrq.
+  std::vector<double> kin;
   std::vector<double> mass, invMass, invInertia;
   std::vector<double> sqrtMass;  // for the wall damping, sqrt(mi)
   std::vector<Species> species;
@@ -229,6 +341,7 @@ struct Simulation::Impl {
   std::vector<std::int32_t> nbrOffset;  // n + 1
   std::vector<std::int32_t> nbr;
   std::vector<double> hist;             // 3 per entry: spring of i relative to j
+  std::vector<std::int32_t> nbrRow;     // per entry: i (derived, not in checkpoints)
   std::vector<double> pairMass;         // per entry: sqrt(mEff) (fixed k) or mEff (per pair)
   std::vector<std::int32_t> slabBegin;  // particle index range of each x slab
   int maxRowEntries = 0;                // most list entries of one particle
@@ -283,6 +396,18 @@ struct Simulation::Impl {
   }
 
   std::size_t n() const { return mass.size(); }
+
+  // One field of the particle records as a plain array (checkpoint format), and back.
+  std::vector<double> unpack(int offset, int width) const {
+    std::vector<double> out(width * n());
+    for (std::size_t i = 0; i < n(); ++i)
+      for (int d = 0; d < width; ++d) out[width * i + d] = kin[kStride * i + offset + d];
+    return out;
+  }
+  void pack(const std::vector<double>& in, int offset, int width) {
+    for (std::size_t i = 0; i < n(); ++i)
+      for (int d = 0; d < width; ++d) kin[kStride * i + offset + d] = in[width * i + d];
+  }
 
   void record(int rank, std::int64_t id, std::int64_t other, double value, double limit) {
 #pragma omp critical(drumseg_health)
@@ -348,7 +473,7 @@ struct Simulation::Impl {
 
     // Grid over the drum's bounding box, cells at least one cutoff wide.
     double rMax = 0;
-    for (std::size_t i = 0; i < np; ++i) rMax = std::max(rMax, pr[4 * i + 3]);
+    for (std::size_t i = 0; i < np; ++i) rMax = std::max(rMax, kin[kStride * i + 3]);
     const double cutoff = 2.0 * rMax + params.integration.skin_m;
     const double R = params.drum.radius_m, L = params.drum.length_m;
     gridNx = std::max(1, static_cast<int>(2.0 * R / cutoff));
@@ -363,9 +488,9 @@ struct Simulation::Impl {
     cellOf.resize(np);
     cellStart.assign(nCells + 1, 0);
     for (std::size_t i = 0; i < np; ++i) {
-      const int ix = std::clamp(static_cast<int>((pr[4 * i] + R) / cellX), 0, gridNx - 1);
-      const int iy = std::clamp(static_cast<int>((pr[4 * i + 1] + R) / cellY), 0, gridNy - 1);
-      const int iz = std::clamp(static_cast<int>((pr[4 * i + 2] + 0.5 * L) / cellZ), 0, gridNz - 1);
+      const int ix = std::clamp(static_cast<int>((kin[kStride * i] + R) / cellX), 0, gridNx - 1);
+      const int iy = std::clamp(static_cast<int>((kin[kStride * i + 1] + R) / cellY), 0, gridNy - 1);
+      const int iz = std::clamp(static_cast<int>((kin[kStride * i + 2] + 0.5 * L) / cellZ), 0, gridNz - 1);
       cellOf[i] = (ix * gridNy + iy) * gridNz + iz;
       ++cellStart[cellOf[i] + 1];
     }
@@ -374,11 +499,7 @@ struct Simulation::Impl {
     scratchI.assign(cellStart.begin(), cellStart.end() - 1);
     for (std::size_t i = 0; i < np; ++i) perm[scratchI[cellOf[i]]++] = static_cast<std::int32_t>(i);
 
-    permute(pr, 4, scratchD);
-    permute(vel, 3, scratchD);
-    permute(omg, 3, scratchD);
-    permute(frc, 3, scratchD);
-    permute(trq, 3, scratchD);
+    permute(kin, kStride, scratchD);
     permute(mass, 1, scratchD);
     permute(invMass, 1, scratchD);
     permute(invInertia, 1, scratchD);
@@ -399,7 +520,7 @@ struct Simulation::Impl {
     for (std::size_t i = 0; i < np; ++i) indexOf[idOf[i]] = static_cast<std::int32_t>(i);
     x0.resize(3 * np);
     for (std::size_t i = 0; i < np; ++i)
-      for (int d = 0; d < 3; ++d) x0[3 * i + d] = pr[4 * i + d];
+      for (int d = 0; d < 3; ++d) x0[3 * i + d] = kin[kStride * i + d];
 
     // Half list per x slab, in parallel; springs found again by id pair.
     const int slabCells = gridNy * gridNz;
@@ -440,12 +561,14 @@ struct Simulation::Impl {
   void computePairMass() {
     const std::int64_t np = static_cast<std::int64_t>(n());
     pairMass.resize(nbr.size());
+    nbrRow.resize(nbr.size());
     maxRowEntries = 0;
     for (std::int64_t i = 0; i < np; ++i) maxRowEntries = std::max(maxRowEntries, nbrOffset[i + 1] - nbrOffset[i]);
     const bool pp = perPairStiffness;
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (std::int64_t i = 0; i < np; ++i)
       for (std::int32_t k = nbrOffset[i]; k < nbrOffset[i + 1]; ++k) {
+        nbrRow[k] = static_cast<std::int32_t>(i);
         const double mi = mass[i], mj = mass[nbr[k]];
         const double mEff = mi * mj / (mi + mj);
         pairMass[k] = pp ? mEff : std::sqrt(mEff);
@@ -464,11 +587,11 @@ struct Simulation::Impl {
         const int c = (s * gridNy + iy) * gridNz + iz;
         for (std::int32_t i = cellStart[c]; i < cellStart[c + 1]; ++i) {
           const std::size_t before = out.size();
-          const double xi = pr[4 * i], yi = pr[4 * i + 1], zi = pr[4 * i + 2], ri = pr[4 * i + 3];
+          const double xi = kin[kStride * i], yi = kin[kStride * i + 1], zi = kin[kStride * i + 2], ri = kin[kStride * i + 3];
           auto scan = [&](std::int32_t jBegin, std::int32_t jEnd) {
             for (std::int32_t j = jBegin; j < jEnd; ++j) {
-              const double dx = xi - pr[4 * j], dy = yi - pr[4 * j + 1], dz = zi - pr[4 * j + 2];
-              const double rc = ri + pr[4 * j + 3] + skin;
+              const double dx = xi - kin[kStride * j], dy = yi - kin[kStride * j + 1], dz = zi - kin[kStride * j + 2];
+              const double rc = ri + kin[kStride * j + 3] + skin;
               if (dx * dx + dy * dy + dz * dz < rc * rc) out.push_back(j);
             }
           };
@@ -515,7 +638,7 @@ struct Simulation::Impl {
   template <bool PerPair, bool Update, bool Record>
   inline void bodyForce(std::size_t i, double R, double halfL) {
     if constexpr (!Record) {
-      const double x = pr[4 * i], y = pr[4 * i + 1], z = pr[4 * i + 2], r = pr[4 * i + 3];
+      const double x = kin[kStride * i], y = kin[kStride * i + 1], z = kin[kStride * i + 2], r = kin[kStride * i + 3];
       const double rho2 = x * x + y * y;
       const double inner = R - r;
       const bool busy = (rho2 > R * R) | (std::abs(z) > halfL) | (rho2 > inner * inner) |
@@ -523,10 +646,10 @@ struct Simulation::Impl {
                         (Update && wallMask[i] != 0);
       if (!busy) [[likely]] {
         const double m = mass[i];
-        frc[3 * i] = m * gravity[0];
-        frc[3 * i + 1] = m * gravity[1];
-        frc[3 * i + 2] = m * gravity[2];
-        trq[3 * i] = trq[3 * i + 1] = trq[3 * i + 2] = 0.0;
+        kin[kStride * i + kFrc] = m * gravity[0];
+        kin[kStride * i + kFrc + 1] = m * gravity[1];
+        kin[kStride * i + kFrc + 2] = m * gravity[2];
+        kin[kStride * i + kTrq] = kin[kStride * i + kTrq + 1] = kin[kStride * i + kTrq + 2] = 0.0;
         return;
       }
     }
@@ -538,7 +661,7 @@ struct Simulation::Impl {
   [[gnu::noinline]] void wallAndBody(std::size_t i) {
     const double R = params.drum.radius_m, halfL = 0.5 * params.drum.length_m;
     const double dt = params.integration.dt_s;
-    const double x = pr[4 * i], y = pr[4 * i + 1], z = pr[4 * i + 2], r = pr[4 * i + 3];
+    const double x = kin[kStride * i], y = kin[kStride * i + 1], z = kin[kStride * i + 2], r = kin[kStride * i + 3];
     const double m = mass[i];
     double fx = m * gravity[0], fy = m * gravity[1], fz = m * gravity[2];
     double tx = 0, ty = 0, tz = 0;
@@ -602,11 +725,11 @@ struct Simulation::Impl {
       const double cx = x - l * nx, cy = y - l * ny;
       // The drum is one rigid body turning about +z: wall velocity at c is Omega x c.
       const double vwx = -omegaDrum_radps * cy, vwy = omegaDrum_radps * cx;
-      const double wx = omg[3 * i], wy = omg[3 * i + 1], wz = omg[3 * i + 2];
+      const double wx = kin[kStride * i + kOmg], wy = kin[kStride * i + kOmg + 1], wz = kin[kStride * i + kOmg + 2];
       // Particle surface velocity at c: v + w x (-l n).
-      const double vrx = vel[3 * i] - l * (wy * nz - wz * ny) - vwx;
-      const double vry = vel[3 * i + 1] - l * (wz * nx - wx * nz) - vwy;
-      const double vrz = vel[3 * i + 2] - l * (wx * ny - wy * nx);
+      const double vrx = kin[kStride * i + kVel] - l * (wy * nz - wz * ny) - vwx;
+      const double vry = kin[kStride * i + kVel + 1] - l * (wz * nx - wx * nz) - vwy;
+      const double vrz = kin[kStride * i + kVel + 2] - l * (wx * ny - wy * nx);
       const double vn = vrx * nx + vry * ny + vrz * nz;
       double fn = kn * delta - etaN * vn;  // eq. 3, no attraction
       if (fn < 0.0) fn = 0.0;
@@ -628,12 +751,12 @@ struct Simulation::Impl {
         wallRecord[9 * i + 3 * w + 2] = delta;
       }
     }
-    frc[3 * i] = fx;
-    frc[3 * i + 1] = fy;
-    frc[3 * i + 2] = fz;
-    trq[3 * i] = tx;
-    trq[3 * i + 1] = ty;
-    trq[3 * i + 2] = tz;
+    kin[kStride * i + kFrc] = fx;
+    kin[kStride * i + kFrc + 1] = fy;
+    kin[kStride * i + kFrc + 2] = fz;
+    kin[kStride * i + kTrq] = tx;
+    kin[kStride * i + kTrq + 1] = ty;
+    kin[kStride * i + kTrq + 2] = tz;
     wallMask[i] = mask;
   }
 
@@ -648,20 +771,16 @@ struct Simulation::Impl {
   template <bool PerPair, bool Update>
   void pairSlab(int s, PairBuffers& b) {
     const double overlapFraction = params.integration.maxOverlapFraction;
-    std::int32_t* __restrict slotK = b.k.data();
-    std::int32_t* __restrict slotI = b.i.data();
-    std::int32_t* __restrict slotJ = b.j.data();
-    std::int32_t* __restrict clear = b.clear.data();
-    const double* __restrict P = pr.data();
-    const std::int32_t* __restrict NB = nbr.data();
-    const std::int32_t* __restrict OFF = nbrOffset.data();
-    double* __restrict H = hist.data();
-    double* __restrict F = frc.data();
-    double* __restrict T = trq.data();
+    std::int32_t* slotK = b.k.data();
+    std::int32_t* slotI = b.i.data();
+    std::int32_t* slotJ = b.j.data();
+    std::int32_t* clear = b.clear.data();
+    const std::int32_t* OFF = nbrOffset.data();
+    double* H = hist.data();
     ContactLawArgs law;
-    law.P = P;
-    law.V = vel.data();
-    law.W = omg.data();
+    law.P = kin.data();
+    law.V = kin.data() + kVel;
+    law.W = kin.data() + kOmg;
     law.PM = pairMass.data();
     law.H = H;
     law.slotI = slotI;
@@ -679,83 +798,37 @@ struct Simulation::Impl {
     law.etaTPerMass = etaTPerMass;
     law.etaNCoef = etaNCoef;
     law.etaTCoef = etaTCoef;
+    const double* deltaA = b.field(PairBuffers::Delta);
+    const double* minRA = b.field(PairBuffers::MinR);
     const std::int32_t end = slabBegin[s + 1];
     std::int32_t i = slabBegin[s];
-    double* __restrict hxA = b.field(PairBuffers::Hx);
-    double* __restrict hyA = b.field(PairBuffers::Hy);
-    double* __restrict hzA = b.field(PairBuffers::Hz);
-    double* __restrict fxA = b.field(PairBuffers::Fx);
-    double* __restrict fyA = b.field(PairBuffers::Fy);
-    double* __restrict fzA = b.field(PairBuffers::Fz);
-    double* __restrict tixA = b.field(PairBuffers::Tix);
-    double* __restrict tiyA = b.field(PairBuffers::Tiy);
-    double* __restrict tizA = b.field(PairBuffers::Tiz);
-    double* __restrict tjxA = b.field(PairBuffers::Tjx);
-    double* __restrict tjyA = b.field(PairBuffers::Tjy);
-    double* __restrict tjzA = b.field(PairBuffers::Tjz);
-    double* __restrict deltaA = b.field(PairBuffers::Delta);
-    double* __restrict minRA = b.field(PairBuffers::MinR);
     while (i < end) {
+      // The chunk: whole particles, at most kChunk entries (or one particle with more) and
+      // kChunk particles.
+      const std::int32_t i0 = i, k0 = OFF[i];
+      ++i;
+      while (i < end && OFF[i + 1] - k0 <= PairBuffers::kChunk && i - i0 < PairBuffers::kChunk) ++i;
+      const std::int32_t k1 = OFF[i];
       // Pass 1.
-      const std::int32_t i0 = i;
-      int m = 0, nClear = 0;
-      for (; i < end && m + nClear < PairBuffers::kChunk; ++i) {
-        const double xi = P[4 * i], yi = P[4 * i + 1], zi = P[4 * i + 2], ri = P[4 * i + 3];
-        for (std::int32_t k = OFF[i]; k < OFF[i + 1]; ++k) {
-          const std::int32_t j = NB[k];
-          const double dx = xi - P[4 * j], dy = yi - P[4 * j + 1], dz = zi - P[4 * j + 2];
-          const double rsum = ri + P[4 * j + 3];
-          const double d2 = dx * dx + dy * dy + dz * dz;
-          slotK[m] = k;
-          slotI[m] = i;
-          slotJ[m] = j;
-          clear[nClear] = k;
-          const bool touch = d2 < rsum * rsum;
-          m += touch;
-          nClear += !touch;
-        }
-      }
+      int nClear = 0;
+      const int m = distancePass(kin.data(), nbrRow.data(), nbr.data(), k0, k1, slotK, slotI, slotJ,
+                                 clear, nClear);
       if constexpr (Update) {
         for (int q = 0; q < nClear; ++q) H[3 * clear[q]] = H[3 * clear[q] + 1] = H[3 * clear[q] + 2] = 0.0;
       }
       // Pass 2.
       if constexpr (PerPair) contactLawPerPair(law, m);
       else contactLawFixed(law, m);
-      // Pass 3.
-      int c = 0;
-      for (std::int32_t p = i0; p < i; ++p) {
-        double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
-        for (; c < m && slotI[c] == p; ++c) {
-          const std::int32_t k = slotK[c], j = slotJ[c];
-          const double minR = minRA[c];
-          if (deltaA[c] > overlapFraction * minR) [[unlikely]]
-            record(1, std::min(idOf[p], idOf[j]), std::max(idOf[p], idOf[j]), deltaA[c] / minR,
+      // Pass 3: health (rare), then the sums.
+      if (anyOverlap(deltaA, minRA, overlapFraction, m)) [[unlikely]] {
+        for (int c = 0; c < m; ++c)
+          if (deltaA[c] > overlapFraction * minRA[c]) {
+            const std::int32_t p = slotI[c], j = slotJ[c];
+            record(1, std::min(idOf[p], idOf[j]), std::max(idOf[p], idOf[j]), deltaA[c] / minRA[c],
                    overlapFraction);
-          fxi += fxA[c];
-          fyi += fyA[c];
-          fzi += fzA[c];
-          F[3 * j] -= fxA[c];
-          F[3 * j + 1] -= fyA[c];
-          F[3 * j + 2] -= fzA[c];
-          txi -= tixA[c];
-          tyi -= tiyA[c];
-          tzi -= tizA[c];
-          T[3 * j] -= tjxA[c];
-          T[3 * j + 1] -= tjyA[c];
-          T[3 * j + 2] -= tjzA[c];
-          if constexpr (Update) {
-            H[3 * k] = hxA[c];
-            H[3 * k + 1] = hyA[c];
-            H[3 * k + 2] = hzA[c];
           }
-        }
-        F[3 * p] += fxi;
-        F[3 * p + 1] += fyi;
-        F[3 * p + 2] += fzi;
-        T[3 * p] += txi;
-        T[3 * p + 1] += tyi;
-        T[3 * p + 2] += tzi;
       }
+      scatterPass<Update>(b, m, i0, i - i0, kin.data(), H);
     }
   }
 
@@ -813,10 +886,10 @@ struct Simulation::Impl {
       const double a = half * invMass[i], b = half * invInertia[i];
       double disp2 = 0.0;
       for (int d = 0; d < 3; ++d) {
-        vel[3 * i + d] += a * frc[3 * i + d];
-        omg[3 * i + d] += b * trq[3 * i + d];
-        pr[4 * i + d] += dt * vel[3 * i + d];
-        const double u = pr[4 * i + d] - x0[3 * i + d];
+        kin[kStride * i + kVel + d] += a * kin[kStride * i + kFrc + d];
+        kin[kStride * i + kOmg + d] += b * kin[kStride * i + kTrq + d];
+        kin[kStride * i + d] += dt * kin[kStride * i + kVel + d];
+        const double u = kin[kStride * i + d] - x0[3 * i + d];
         disp2 += u * u;
       }
       maxDisp2 = std::max(maxDisp2, disp2);
@@ -833,9 +906,9 @@ struct Simulation::Impl {
       const double a = half * invMass[i], b = half * invInertia[i];
       double sum = 0.0;
       for (int d = 0; d < 3; ++d) {
-        vel[3 * i + d] += a * frc[3 * i + d];
-        omg[3 * i + d] += b * trq[3 * i + d];
-        sum += vel[3 * i + d] + omg[3 * i + d] + pr[4 * i + d];
+        kin[kStride * i + kVel + d] += a * kin[kStride * i + kFrc + d];
+        kin[kStride * i + kOmg + d] += b * kin[kStride * i + kTrq + d];
+        sum += kin[kStride * i + kVel + d] + kin[kStride * i + kOmg + d] + kin[kStride * i + d];
       }
       if (!std::isfinite(sum)) record(3, idOf[i], -1, sum, 0.0);
     }
@@ -860,9 +933,9 @@ struct Simulation::Impl {
     if (flag.rank == 3) {
       h.kind = Health::Kind::NonFinite;
       s << "particle " << flag.id << ": non-finite state at step " << stepCount << " (position "
-        << pr[4 * i] << ", " << pr[4 * i + 1] << ", " << pr[4 * i + 2] << "; velocity "
-        << vel[3 * i] << ", " << vel[3 * i + 1] << ", " << vel[3 * i + 2]
-        << "; angular velocity " << omg[3 * i] << ", " << omg[3 * i + 1] << ", " << omg[3 * i + 2]
+        << kin[kStride * i] << ", " << kin[kStride * i + 1] << ", " << kin[kStride * i + 2] << "; velocity "
+        << kin[kStride * i + kVel] << ", " << kin[kStride * i + kVel + 1] << ", " << kin[kStride * i + kVel + 2]
+        << "; angular velocity " << kin[kStride * i + kOmg] << ", " << kin[kStride * i + kOmg + 1] << ", " << kin[kStride * i + kOmg + 2]
         << "); reduce integration.dt_s or the stiffness";
     } else if (flag.rank == 2) {
       h.kind = Health::Kind::Escaped;
@@ -889,8 +962,8 @@ struct Simulation::Impl {
     for (std::size_t i = 0; i < n(); ++i) {
       double v2 = 0, w2 = 0;
       for (int d = 0; d < 3; ++d) {
-        v2 += vel[3 * i + d] * vel[3 * i + d];
-        w2 += omg[3 * i + d] * omg[3 * i + d];
+        v2 += kin[kStride * i + kVel + d] * kin[kStride * i + kVel + d];
+        w2 += kin[kStride * i + kOmg + d] * kin[kStride * i + kOmg + d];
       }
       e += 0.5 * mass[i] * v2 + 0.5 * w2 / invInertia[i];
     }
@@ -904,9 +977,9 @@ struct Simulation::Impl {
                            std::abs(gravity[2]) * halfL;  // max over the cavity of g . p
     double e = 0.0;
     for (std::size_t i = 0; i < n(); ++i) {
-      const double gx = gravity[0] * pr[4 * i] + gravity[1] * pr[4 * i + 1] + gravity[2] * pr[4 * i + 2];
+      const double gx = gravity[0] * kin[kStride * i] + gravity[1] * kin[kStride * i + 1] + gravity[2] * kin[kStride * i + 2];
       e += mass[i] * (support - gx);
-      const double x = pr[4 * i], y = pr[4 * i + 1], z = pr[4 * i + 2], r = pr[4 * i + 3];
+      const double x = kin[kStride * i], y = kin[kStride * i + 1], z = kin[kStride * i + 2], r = kin[kStride * i + 3];
       const double rho = std::sqrt(x * x + y * y);
       const double deltas[3] = {r + rho - R, r - (z + halfL), r - (halfL - z)};
       for (int w = 0; w < kWalls; ++w) {
@@ -922,8 +995,8 @@ struct Simulation::Impl {
       if (!listValid) continue;
       for (std::int32_t k = nbrOffset[i]; k < nbrOffset[i + 1]; ++k) {
         const std::int32_t j = nbr[k];
-        const double dx = x - pr[4 * j], dy = y - pr[4 * j + 1], dz = z - pr[4 * j + 2];
-        const double delta = r + pr[4 * j + 3] - std::sqrt(dx * dx + dy * dy + dz * dz);
+        const double dx = x - kin[kStride * j], dy = y - kin[kStride * j + 1], dz = z - kin[kStride * j + 2];
+        const double delta = r + kin[kStride * j + 3] - std::sqrt(dx * dx + dy * dy + dz * dz);
         if (delta <= 0.0) continue;
         double kn = params.contact.kn_Npm, kt = params.contact.kt_Npm;
         if (perPairStiffness) {
@@ -1045,11 +1118,8 @@ std::int64_t Simulation::addParticle(const Eigen::Vector3d& position, double rad
   const std::int32_t id = static_cast<std::int32_t>(s.n());
   const double m = s.params.material.density_kgpm3 * 4.0 / 3.0 * std::numbers::pi * radius_m *
                    radius_m * radius_m;
-  s.pr.insert(s.pr.end(), {position.x(), position.y(), position.z(), radius_m});
-  s.vel.insert(s.vel.end(), {velocity.x(), velocity.y(), velocity.z()});
-  s.omg.insert(s.omg.end(), {0.0, 0.0, 0.0});
-  s.frc.insert(s.frc.end(), {0.0, 0.0, 0.0});
-  s.trq.insert(s.trq.end(), {0.0, 0.0, 0.0});
+  s.kin.insert(s.kin.end(), {position.x(), position.y(), position.z(), radius_m, velocity.x(),
+                             velocity.y(), velocity.z(), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0});
   s.x0.insert(s.x0.end(), {position.x(), position.y(), position.z()});
   s.wallXi.insert(s.wallXi.end(), 9, 0.0);
   s.wallMask.push_back(0);
@@ -1097,10 +1167,10 @@ void Simulation::copyState(FrameState& out) const {
   out.species.resize(np);
   for (std::size_t id = 0; id < np; ++id) {
     const std::size_t i = s.indexOf[id];
-    out.position[id] = {s.pr[4 * i], s.pr[4 * i + 1], s.pr[4 * i + 2]};
-    out.velocity[id] = {s.vel[3 * i], s.vel[3 * i + 1], s.vel[3 * i + 2]};
-    out.angularVelocity[id] = {s.omg[3 * i], s.omg[3 * i + 1], s.omg[3 * i + 2]};
-    out.radius_m[id] = s.pr[4 * i + 3];
+    out.position[id] = {s.kin[kStride * i], s.kin[kStride * i + 1], s.kin[kStride * i + 2]};
+    out.velocity[id] = {s.kin[kStride * i + kVel], s.kin[kStride * i + kVel + 1], s.kin[kStride * i + kVel + 2]};
+    out.angularVelocity[id] = {s.kin[kStride * i + kOmg], s.kin[kStride * i + kOmg + 1], s.kin[kStride * i + kOmg + 2]};
+    out.radius_m[id] = s.kin[kStride * i + 3];
     out.species[id] = s.species[i];
   }
 }
@@ -1119,11 +1189,12 @@ std::vector<std::uint8_t> Simulation::checkpoint() const {
   w.pod(s.rebuilds);
   const std::uint8_t flags = (s.listValid ? 1 : 0) | (s.forcesValid ? 2 : 0);
   w.pod(flags);
-  w.vec(s.pr);
-  w.vec(s.vel);
-  w.vec(s.omg);
-  w.vec(s.frc);
-  w.vec(s.trq);
+  // The format keeps the separate arrays of the first engine (x y z r; v; w; F; T).
+  w.vec(s.unpack(0, 4));
+  w.vec(s.unpack(kVel, 3));
+  w.vec(s.unpack(kOmg, 3));
+  w.vec(s.unpack(kFrc, 3));
+  w.vec(s.unpack(kTrq, 3));
   w.vec(s.mass);
   w.vec(s.invMass);
   w.vec(s.invInertia);
@@ -1169,11 +1240,12 @@ void Simulation::restore(const std::vector<std::uint8_t>& bytes) {
   r.pod(flags);
   t.listValid = flags & 1;
   t.forcesValid = flags & 2;
-  r.vec(t.pr);
-  r.vec(t.vel);
-  r.vec(t.omg);
-  r.vec(t.frc);
-  r.vec(t.trq);
+  std::vector<double> pr, vel, omg, frc, trq;
+  r.vec(pr);
+  r.vec(vel);
+  r.vec(omg);
+  r.vec(frc);
+  r.vec(trq);
   r.vec(t.mass);
   r.vec(t.invMass);
   r.vec(t.invInertia);
@@ -1197,11 +1269,18 @@ void Simulation::restore(const std::vector<std::uint8_t>& bytes) {
   t.cellY = cells[1];
   t.cellZ = cells[2];
   const std::size_t np = t.mass.size();
-  if (!r.done() || t.pr.size() != 4 * np || t.vel.size() != 3 * np || t.idOf.size() != np ||
+  if (!r.done() || pr.size() != 4 * np || vel.size() != 3 * np || omg.size() != 3 * np ||
+      frc.size() != 3 * np || trq.size() != 3 * np || t.idOf.size() != np ||
       t.wallXi.size() != 9 * np || (t.listValid && (t.nbrOffset.size() != np + 1 ||
                                                      t.hist.size() != 3 * t.nbr.size() ||
                                                      static_cast<int>(t.slabBegin.size()) != t.gridNx + 1)))
     throw std::invalid_argument("checkpoint: inconsistent sizes");
+  t.kin.assign(kStride * np, 0.0);
+  t.pack(pr, 0, 4);
+  t.pack(vel, kVel, 3);
+  t.pack(omg, kOmg, 3);
+  t.pack(frc, kFrc, 3);
+  t.pack(trq, kTrq, 3);
   t.wallMask.assign(np, 0);
   for (std::size_t i = 0; i < np; ++i)
     for (int w = 0; w < kWalls; ++w)
@@ -1220,8 +1299,8 @@ void Simulation::restore(const std::vector<std::uint8_t>& bytes) {
 std::size_t Simulation::memoryBytes() const {
   const Impl& s = *impl_;
   auto b = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
-  std::size_t total = b(s.pr) + b(s.vel) + b(s.omg) + b(s.frc) + b(s.trq) + b(s.mass) +
-                      b(s.invMass) + b(s.invInertia) + b(s.sqrtMass) + b(s.pairMass) + b(s.species) + b(s.idOf) + b(s.indexOf) +
+  std::size_t total = b(s.kin) + b(s.mass) +
+                      b(s.invMass) + b(s.invInertia) + b(s.sqrtMass) + b(s.pairMass) + b(s.nbrRow) + b(s.species) + b(s.idOf) + b(s.indexOf) +
                       b(s.x0) + b(s.wallXi) + b(s.wallMask) + b(s.scratchB) + b(s.nbrOffset) + b(s.nbr) + b(s.hist) +
                       b(s.slabBegin) + b(s.cellOf) + b(s.cellStart) + b(s.perm) +
                       b(s.histMapOffset) + b(s.histMapPartner) + b(s.histMapXi) + b(s.scratchD) +
