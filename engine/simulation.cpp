@@ -531,7 +531,7 @@ struct Simulation::Impl {
     slabHist.resize(gridNx);
     const double skin = params.integration.skin_m;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-    for (int s = 0; s < gridNx; ++s) buildSlab(s, skin);
+    for (int s = 0; s < gridNx; ++s) buildSlab(s, skin, rMax);
 
     nbrOffset.resize(np + 1);
     nbrOffset[0] = 0;
@@ -575,7 +575,13 @@ struct Simulation::Impl {
       }
   }
 
-  void buildSlab(int s, double skin) {
+  // The half list of slab s. A forward cell is scanned only if its box comes nearer to i than
+  // r_i + r_max + skin (a small bead reaches few of the 13 cells sized for two big ones). The
+  // boundary used is always the one i's cell shares with that cell, so a particle clamped into
+  // an edge cell lies beyond it; the margin covers the rounding of the cell assignment.
+  void buildSlab(int s, double skin, double rMax) {
+    const double R = params.drum.radius_m, halfL = 0.5 * params.drum.length_m;
+    const double margin = 1e-9 * (R + halfL);
     auto& out = slabNbr[s];
     auto& cnt = slabCount[s];
     auto& hs = slabHist[s];
@@ -588,6 +594,16 @@ struct Simulation::Impl {
         for (std::int32_t i = cellStart[c]; i < cellStart[c + 1]; ++i) {
           const std::size_t before = out.size();
           const double xi = kin[kStride * i], yi = kin[kStride * i + 1], zi = kin[kStride * i + 2], ri = kin[kStride * i + 3];
+          const double reach = ri + rMax + skin + margin, reach2 = reach * reach;
+          // Squared distance from i to the neighbour slab, row and layer (0 for its own).
+          const double gx = std::max(0.0, (-R + (s + 1) * cellX) - xi);
+          const double gyLo = std::max(0.0, yi - (-R + iy * cellY));
+          const double gyHi = std::max(0.0, (-R + (iy + 1) * cellY) - yi);
+          const double gzLo = std::max(0.0, zi - (-halfL + iz * cellZ));
+          const double gzHi = std::max(0.0, (-halfL + (iz + 1) * cellZ) - zi);
+          const double ax2[2] = {0.0, gx * gx};
+          const double ay2[3] = {gyLo * gyLo, 0.0, gyHi * gyHi};
+          const double az2[3] = {gzLo * gzLo, 0.0, gzHi * gzHi};
           auto scan = [&](std::int32_t jBegin, std::int32_t jEnd) {
             for (std::int32_t j = jBegin; j < jEnd; ++j) {
               const double dx = xi - kin[kStride * j], dy = yi - kin[kStride * j + 1], dz = zi - kin[kStride * j + 2];
@@ -606,6 +622,7 @@ struct Simulation::Impl {
               for (int dzs = (dxs || dys ? -1 : 1); dzs <= 1; ++dzs) {
                 const int jz = iz + dzs;
                 if (jz < 0 || jz >= gridNz) continue;
+                if (ax2[dxs] + ay2[dys + 1] + az2[dzs + 1] >= reach2) continue;
                 const int cj = (jx * gridNy + jy) * gridNz + jz;
                 scan(cellStart[cj], cellStart[cj + 1]);
               }
