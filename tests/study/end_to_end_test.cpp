@@ -47,12 +47,24 @@ TEST(EndToEnd, CiStudyGivesRunsAnalysesFiguresAndThePapersTrends) {
   fs::remove_all(out);
   const std::string study = (src / "studies" / "ci.yaml").string();
 
-  const std::string plan = "'" + drumseg.string() + "' plan '" + study + "' --out '" +
-                           out.string() + "' --no-calibrate > '" + (out.string() + ".plan.log") +
-                           "' 2>&1";
+  // Shell words in single quotes (the paths hold no quote).
+  // (Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string.)
+  auto q = [](const fs::path& p) {
+    std::string w(1, '\'');
+    w += p.string();
+    w += '\'';
+    return w;
+  };
+  auto cat = [](std::initializer_list<std::string> parts) {
+    std::string s;
+    for (const auto& p : parts) s += p;
+    return s;
+  };
+  const std::string plan = cat({q(drumseg), " plan ", q(study), " --out ", q(out),
+                                " --no-calibrate > ", q(out.string() + ".plan.log"), " 2>&1"});
   ASSERT_EQ(std::system(plan.c_str()), 0) << slurp(out.string() + ".plan.log");
-  const std::string make = "make --no-print-directory -j2 -f '" + (out / "study.mk").string() +
-                           "' all > '" + (out.string() + ".make.log") + "' 2>&1";
+  const std::string make = cat({"make --no-print-directory -j2 -f ", q(out / "study.mk"), " all > ",
+                                q(out.string() + ".make.log"), " 2>&1"});
   ASSERT_EQ(std::system(make.c_str()), 0) << slurp(out.string() + ".make.log");
 
   const StudySpec spec = loadStudy(study);
@@ -114,7 +126,6 @@ TEST(EndToEnd, CiStudyGivesRunsAnalysesFiguresAndThePapersTrends) {
   }
 
   // make again: everything is up to date, nothing reruns.
-  const std::string again = "make --no-print-directory -q -f '" + (out / "study.mk").string() +
-                            "' outputs";
+  const std::string again = cat({"make --no-print-directory -q -f ", q(out / "study.mk"), " outputs"});
   EXPECT_EQ(std::system(again.c_str()), 0);
 }
