@@ -27,10 +27,12 @@ $(BUILD)/CMakeCache.txt: | deps
 
 configure: deps $(BUILD)/CMakeCache.txt
 
+# The studies need only the drumseg command; the tests need everything.
 build: configure
-	cmake --build $(BUILD) -j$(NPROC)
+	cmake --build $(BUILD) -j$(NPROC) --target drumseg
 
-test: build
+test: configure
+	cmake --build $(BUILD) -j$(NPROC)
 	cd $(BUILD) && ctest --output-on-failure -j$(NPROC)
 
 # The study: `drumseg plan` writes one make target per bed, run, analysis and figure.
