@@ -93,7 +93,9 @@ void setupAxis(vtkAxis* axis, const Axis& a, const ChartPanel& panel, bool isX, 
   axis->SetLogScale(a.logScale);
   const auto [lo, hi] = axisRange(a, panel, isX);
   axis->SetBehavior(vtkAxis::FIXED);
-  axis->SetRange(lo, hi);
+  // On a log axis VTK's SetRange takes log10 values; the unscaled range is in data units.
+  if (a.logScale) axis->SetUnscaledRange(lo, hi);
+  else axis->SetRange(lo, hi);
   axis->GetGridPen()->SetColor(225, 225, 225);
 }
 

@@ -70,6 +70,40 @@ TEST_F(ChartTest, LineFollowsKnownCurve) {
   EXPECT_LT(worst, 1.5);
 }
 
+// A log x axis (the speed axis of the summary charts): y = log10(x) over x in [1, 100] is a
+// straight line on it, so the red line's row falls linearly with the column, within 1.5 px.
+TEST_F(ChartTest, LogAxisPlacesPointsByDecade) {
+  OffscreenContext ctx(64, 64);
+  ChartPanel panel;
+  panel.x = {"speed (rpm)", 1.0, 100.0, true};
+  panel.y = {"decades", 0.0, 2.0};
+  Series s{"log10", {}, {}};
+  s.colour = Rgb{220, 0, 0};
+  for (int i = 0; i <= 40; ++i) {
+    const double x = std::pow(10.0, i / 20.0);
+    s.x.push_back(x);
+    s.y.push_back(std::log10(x));
+  }
+  panel.series = {s};
+  panel.legend = false;
+  const auto path = test::outDir() / "chart_log.png";
+  const PlotArea a = writeChart(ctx, panel, 800, 500, path);
+  const test::Pixels p = test::load(path);
+  int checked = 0;
+  double worst = 0;
+  for (int col = static_cast<int>(a.left_px + 5); col < a.right_px - 5; col += 4) {
+    const double t = (col + 0.5 - a.left_px) / (a.right_px - a.left_px);  // decades / 2
+    const double expectedRow = a.bottom_px - t * (a.bottom_px - a.top_px);
+    const double row = meanRow(p, col, static_cast<int>(a.top_px) - 3,
+                               static_cast<int>(a.bottom_px) + 3, isRed);
+    ASSERT_FALSE(std::isnan(row)) << "no line pixel in column " << col;
+    worst = std::max(worst, std::abs(row - expectedRow));
+    ++checked;
+  }
+  EXPECT_GT(checked, 100);
+  EXPECT_LT(worst, 1.5);
+}
+
 // Dashed vs solid: along two horizontal lines, the solid one covers every column, the dashed
 // one leaves gaps (VTK's dash pattern is about half on, half off).
 TEST_F(ChartTest, DashedSeriesHasGapsSolidHasNone) {
