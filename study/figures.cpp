@@ -386,6 +386,11 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
              render::writePng(v.photo, figDir / "photo_like_render.png");
              const auto& w = v.whole;
              const auto& s = v.subImageTotals;
+             // The sub-image column is empty when the picture is too small for 150 px windows.
+             const bool subs = v.subImagesUsed > 0;
+             auto sub = [&](const std::string& text) { return subs ? text : std::string("-"); };
+             auto pct = [](double fraction) { return fmt(100 * fraction, "%.2f") + "%"; };
+             auto counts = [](int a, int b) { return std::to_string(a) + " -> " + std::to_string(b); };
              std::ostringstream t;
              t << "## Image analysis validation (paper section 3)\n\n"
                << "Photo-like render of the final state at " << rpmText(e.paperRpm())
@@ -397,30 +402,27 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
                   "touching the plate) and with the same index of the visible beads.\n\n"
                << "| quantity | paper | drumseg (whole picture) | drumseg (" << v.subImagesUsed
                << " sub-images of " << v.subImageSize_px << " px) |\n|---|---|---|---|\n"
-               << "| big beads: true -> detected | 1540 -> 1547 | " << w.trueBig << " -> "
-               << w.detectedBig << " | " << s.trueBig << " -> " << s.detectedBig << " |\n"
-               << "| small beads: true -> detected | 5234 -> 5271 | " << w.trueSmall << " -> "
-               << w.detectedSmall << " | " << s.trueSmall << " -> " << s.detectedSmall << " |\n"
-               << "| big count rate | 99.55% | " << fmt(100 * w.bigCountRate(), "%.2f") << "% | "
-               << fmt(100 * s.bigCountRate(), "%.2f") << "% |\n"
-               << "| small count rate | 99.29% | " << fmt(100 * w.smallCountRate(), "%.2f")
-               << "% | " << fmt(100 * s.smallCountRate(), "%.2f") << "% |\n"
-               << "| big recognised (matched, right class) | - | "
-               << fmt(100 * w.bigRecognition(), "%.2f") << "% | "
-               << fmt(100 * s.bigRecognition(), "%.2f") << "% |\n"
+               << "| big beads: true -> detected | 1540 -> 1547 | "
+               << counts(w.trueBig, w.detectedBig) << " | "
+               << sub(counts(s.trueBig, s.detectedBig)) << " |\n"
+               << "| small beads: true -> detected | 5234 -> 5271 | "
+               << counts(w.trueSmall, w.detectedSmall) << " | "
+               << sub(counts(s.trueSmall, s.detectedSmall)) << " |\n"
+               << "| big count rate | 99.55% | " << pct(w.bigCountRate()) << " | "
+               << sub(pct(s.bigCountRate())) << " |\n"
+               << "| small count rate | 99.29% | " << pct(w.smallCountRate()) << " | "
+               << sub(pct(s.smallCountRate())) << " |\n"
+               << "| big recognised (matched, right class) | - | " << pct(w.bigRecognition())
+               << " | " << sub(pct(s.bigRecognition())) << " |\n"
                << "| small recognised (matched, right class) | - | "
-               << fmt(100 * w.smallRecognition(), "%.2f") << "% | "
-               << fmt(100 * s.smallRecognition(), "%.2f") << "% |\n"
-               << "| small-concentration error | 1.74% | "
-               << fmt(100 * v.smallConcentrationError, "%.2f") << "% | "
-               << fmt(100 * v.subImageMeanConcentrationError, "%.2f") << "% (mean) |\n"
-               << "| mixing-index error | 0.87% | "
-               << fmt(100 * v.indexRelativeError, "%.2f") << "% (M image "
+               << pct(w.smallRecognition()) << " | " << sub(pct(s.smallRecognition())) << " |\n"
+               << "| small-concentration error | 1.74% | " << pct(v.smallConcentrationError)
+               << " | " << sub(pct(v.subImageMeanConcentrationError) + " (mean)") << " |\n"
+               << "| mixing-index error | 0.87% | " << pct(v.indexRelativeError) << " (M image "
                << fmt(v.imageIndex.weightedLacey, "%.4f") << " vs surface "
                << fmt(v.surfaceIndex.weightedLacey, "%.4f") << "); vs visible beads "
-               << fmt(100 * v.visibleIndexError / std::max(1e-12, v.visibleIndex.weightedLacey),
-                      "%.2f")
-               << "% | - |\n\n";
+               << pct(v.visibleIndexError / std::max(1e-12, v.visibleIndex.weightedLacey))
+               << " | - |\n\n";
              validationText = t.str();
            });
   }
