@@ -99,6 +99,8 @@ RunAnalysis analyzeRun(const fs::path& runH5, const AnalysisSettings& settings,
   out.paperRpm = std::isfinite(meta.paperRpm) && meta.paperRpm > 0 ? meta.paperRpm : meta.rpm;
   out.volumeRatio = meta.volumeRatio;
   out.particles = n;
+  out.fillFraction = meta.achievedFillFraction;
+  out.packingFraction = meta.achievedPackingFraction;
   const double R = meta.radius_m, L = meta.length_m;
 
   std::vector<double> diameter(n);
@@ -278,6 +280,8 @@ RunAnalysis analyzeRun(const fs::path& runH5, const AnalysisSettings& settings,
     h5::setAttribute(root, "paper_rpm", out.paperRpm);
     h5::setAttribute(root, "volume_ratio", meta.volumeRatio);
     h5::setAttribute(root, "particles", static_cast<std::int64_t>(n));
+    h5::setAttribute(root, "bed_fill_fraction", out.fillFraction);
+    h5::setAttribute(root, "bed_packing_fraction", out.packingFraction);
     h5::setAttribute(root, "steady_first_frame", static_cast<std::int64_t>(out.steadyFirstFrame));
 
     h5::Handle lacey = h5::createGroup(root, "lacey");
@@ -424,6 +428,12 @@ RunAnalysis readRunAnalysis(const fs::path& analysisH5) {
   out.paperRpm = h5::readDoubleAttribute(root, "paper_rpm");
   out.volumeRatio = h5::readDoubleAttribute(root, "volume_ratio");
   out.particles = static_cast<std::size_t>(h5::readInt64Attribute(root, "particles"));
+  // Written since 0.1.0's bed report; older files lack them.
+  auto optional = [&](const char* name) {
+    return h5::hasAttribute(root, name) ? h5::readDoubleAttribute(root, name) : kNaN;
+  };
+  out.fillFraction = optional("bed_fill_fraction");
+  out.packingFraction = optional("bed_packing_fraction");
   out.steadyFirstFrame =
       static_cast<std::size_t>(h5::readInt64Attribute(root, "steady_first_frame"));
   {

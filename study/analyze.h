@@ -52,6 +52,7 @@ struct RunAnalysis {
   analysis::RadialSegregation radial;     // averaged over the steady-state frames
   analysis::PetalResult petals;
   std::size_t particles = 0;
+  double fillFraction = 0, packingFraction = 0;  // achieved by the settled bed (NaN: unknown)
   double seconds = 0;                     // wall time of the analysis
 };
 

@@ -702,12 +702,17 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
   // index.html with the summary table and the findings.
   render::SummaryTable table;
   table.caption = "Runs of study " + study.name + " (also in summary.csv)";
-  table.header = {"speed (rpm)", "volume ratio", "Froude", "regime", "repose angle (deg)",
+  table.header = {"speed (rpm)", "volume ratio", "beads", "bed fill / packing", "Froude",
+                  "regime", "repose angle (deg)",
                   "M bulk", "M surface", "Lacey bulk", "petals", "radial core index",
                   "active layer (mm)", "steady from (rev)"};
   for (auto* e : done) {
     const auto& s = e->a.summary;
-    table.rows.push_back({fmt(e->paperRpm(), "%g"), ratioText(e->ratio()), fmt(s.froude),
+    table.rows.push_back({fmt(e->paperRpm(), "%g"), ratioText(e->ratio()),
+                          std::to_string(e->a.particles),
+                          fmt(e->a.fillFraction, "%.3f") + " / " +
+                              fmt(e->a.packingFraction, "%.3f"),
+                          fmt(s.froude),
                           s.regime, fmt(s.reposeAngle_deg, "%.1f") + " +/- " +
                           fmt(s.reposeSpread_deg, "%.1f"), fmt(s.weightedLaceyBulk, "%.3f"),
                           fmt(s.weightedLaceySurface, "%.3f"), fmt(s.laceyBulk, "%.3f"),
@@ -717,8 +722,8 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
   }
   for (const auto& e : runs)
     if (!e.analysed)
-      table.rows.push_back({fmt(e.paperRpm(), "%g"), ratioText(e.ratio()), "-", e.problem, "-",
-                            "-", "-", "-", "-", "-", "-", "-"});
+      table.rows.push_back({fmt(e.paperRpm(), "%g"), ratioText(e.ratio()), "-", "-", "-",
+                            e.problem, "-", "-", "-", "-", "-", "-", "-", "-"});
   render::SummaryTable findings;
   findings.caption = "The paper's findings, judged from these runs (rules in paper_comparison.md)";
   findings.header = {"finding", "verdict", "evidence"};
