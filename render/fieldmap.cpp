@@ -70,21 +70,6 @@ void validate(const FieldMapScene& scene) {
   }
 }
 
-vtkSmartPointer<vtkActor> flatActor(vtkPolyData* poly, const Rgb& colour) {
-  auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
-  mapper->SetInputData(poly);
-  mapper->ScalarVisibilityOff();
-  auto actor = vtkSmartPointer<vtkActor>::New();
-  actor->SetMapper(mapper);
-  double c[3];
-  detail::toUnit(colour, c);
-  actor->GetProperty()->SetColor(c);
-  actor->GetProperty()->SetAmbient(1.0);
-  actor->GetProperty()->SetDiffuse(0.0);
-  actor->GetProperty()->SetSpecular(0.0);
-  return actor;
-}
-
 vtkSmartPointer<vtkLookupTable> makeLut(double lo, double hi, bool logScale) {
   auto lut = vtkSmartPointer<vtkLookupTable>::New();
   lut->SetNumberOfTableValues(kLutSize);
@@ -302,7 +287,7 @@ FieldMapGeometry writeFieldMap(OffscreenContext& context, const FieldMapScene& s
       auto key = vtkSmartPointer<vtkPolyData>::New();
       key->SetPoints(keyPoints);
       key->SetPolys(keyPolys);
-      renderer->AddActor(flatActor(key, style.text));
+      renderer->AddActor(detail::flatActor(key, style.text));
       const double tx = (g.centreX_px + (x + len + 0.02 * R) * g.pixelsPerMetre) / W;
       const double ty = 1.0 - (g.centreY_px - y * g.pixelsPerMetre) / H;
       detail::addText(renderer, formatSpeed(vRef), tx, ty, style.fontSize_px * 8 / 10, style.text,
@@ -311,7 +296,7 @@ FieldMapGeometry writeFieldMap(OffscreenContext& context, const FieldMapScene& s
     auto poly = vtkSmartPointer<vtkPolyData>::New();
     poly->SetPoints(points);
     poly->SetPolys(polys);
-    renderer->AddActor(flatActor(poly, scene.vectorStyle.colour));
+    renderer->AddActor(detail::flatActor(poly, scene.vectorStyle.colour));
   }
 
   detail::addDrumRim(renderer, R, 0.015 * R, zRim, style.rim);

@@ -17,8 +17,6 @@
 
 namespace drumseg::render::detail {
 
-namespace {
-
 vtkSmartPointer<vtkActor> flatActor(vtkPolyData* poly, const Rgb& colour) {
   auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
   mapper->SetInputData(poly);
@@ -33,6 +31,8 @@ vtkSmartPointer<vtkActor> flatActor(vtkPolyData* poly, const Rgb& colour) {
   actor->GetProperty()->SetSpecular(0.0);
   return actor;
 }
+
+namespace {
 
 // Quads between radii rIn and rOut from angle a0 to a1 (radians), at depth z.
 vtkSmartPointer<vtkPolyData> annulusSector(double rIn, double rOut, double a0, double a1, double z,

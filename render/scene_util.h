@@ -8,6 +8,8 @@
 
 #include "render/colour.h"
 
+class vtkActor;
+class vtkPolyData;
 class vtkRenderer;
 class vtkTextActor;
 
@@ -18,6 +20,9 @@ inline void toUnit(const Rgb& c, double out[3]) {
   out[1] = c.g / 255.0;
   out[2] = c.b / 255.0;
 }
+
+// An unlit actor of one colour (the colour we ask for is the colour we get).
+vtkSmartPointer<vtkActor> flatActor(vtkPolyData* poly, const Rgb& colour);
 
 enum class HAlign { Left, Centre, Right };
 enum class VAlign { Bottom, Middle, Top };
