@@ -6,7 +6,7 @@
 #   make bed STUDY=...   only the settled beds of a study
 #   make bench           engine speed (particle-steps/s), beside LAMMPS on the same drum
 #   make clean           remove build/ (out/ is kept; `make distclean` removes it too)
-# make -jN runs N independent runs of a study at once.
+# The runs of a study go one per core (make -jN: N at a time).
 
 BUILD  ?= build
 STUDY  ?= studies/reduced.yaml
@@ -14,6 +14,8 @@ OUT    ?= out/$(basename $(notdir $(STUDY)))
 CMAKE_FLAGS ?=
 DRUMSEG := $(BUILD)/drumseg
 NPROC  := $(shell nproc 2>/dev/null || echo 2)
+# Runs are single-threaded: without -j the study runs one per core anyway (make -jN overrides).
+STUDY_JOBS = $(if $(findstring -j,$(MAKEFLAGS)),,-j$(NPROC))
 
 .PHONY: all deps configure build test study paper bed bench status clean distclean
 
@@ -39,11 +41,11 @@ test: configure
 study: build
 	@test -x $(DRUMSEG) || { echo "drumseg: $(DRUMSEG) was not built" >&2; exit 1; }
 	$(DRUMSEG) plan $(STUDY) --out $(OUT)
-	$(MAKE) -f $(OUT)/study.mk all
+	$(MAKE) $(STUDY_JOBS) -f $(OUT)/study.mk all
 
 bed: build
 	$(DRUMSEG) plan $(STUDY) --out $(OUT)
-	$(MAKE) -f $(OUT)/study.mk beds
+	$(MAKE) $(STUDY_JOBS) -f $(OUT)/study.mk beds
 
 status: build
 	$(DRUMSEG) status $(STUDY) --out $(OUT)
