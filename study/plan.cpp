@@ -1,5 +1,7 @@
 #include "study/plan.h"
 
+#include "study/text_file.h"
+
 #include <signal.h>
 #include <unistd.h>
 
@@ -52,14 +54,7 @@ double CostEstimate::coreHours() const {
 
 bool writeIfChanged(const fs::path& path, const std::string& text) {
   if (fs::exists(path) && slurp(path) == text) return false;
-  fs::create_directories(path.parent_path());
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, path);
+  writeTextAtomic(path, text);
   return true;
 }
 

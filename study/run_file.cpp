@@ -1,5 +1,7 @@
 #include "study/run_file.h"
 
+#include "study/text_file.h"
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -126,13 +128,8 @@ void writeRunFile(const std::string& path, const RunMeta& meta, const Provenance
     h5::setAttribute(pv.id(), "resumed", prov.resumed);
   }
   const fs::path xdmf = fs::path(path).replace_extension(".xdmf");
-  {
-    std::ofstream x(xdmf.string() + ".tmp", std::ios::trunc);
-    x << xdmfText(fs::path(path).filename().string(), n, times, true, true);
-    if (!x) throw h5::Error("cannot write " + xdmf.string() + ".tmp");
-  }
   fs::rename(tmp, path);
-  fs::rename(xdmf.string() + ".tmp", xdmf);
+  writeTextAtomic(xdmf, xdmfText(fs::path(path).filename().string(), n, times, true, true));
 }
 
 std::string xdmfText(const std::string& h5, std::size_t n, const std::vector<double>& times, bool velocity,

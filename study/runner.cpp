@@ -1,5 +1,7 @@
 #include "study/runner.h"
 
+#include "study/text_file.h"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -31,24 +33,7 @@ std::uint64_t fnvBytes(const std::uint8_t* p, std::size_t n) {
   return fnv1a64(std::string_view(reinterpret_cast<const char*>(p), n));
 }
 
-// Writes `bytes` to path.tmp, fsyncs, renames over path: a reader never sees half a file.
-void atomicWrite(const fs::path& path, const std::string& bytes) {
-  const std::string tmp = path.string() + ".tmp";
-  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (w < 0) {
-      ::close(fd);
-      throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
-    }
-    done += static_cast<std::size_t>(w);
-  }
-  ::fsync(fd);
-  ::close(fd);
-  fs::rename(tmp, path);
-}
+void atomicWrite(const fs::path& path, const std::string& bytes) { writeTextAtomic(path, bytes); }
 
 std::string readAll(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);

@@ -1,4 +1,4 @@
-// Text outputs written atomically: to `path.tmp`, then renamed, so a reader (or a killed make)
+// Outputs (text or bytes) written atomically: to `path.tmp`, synced, then renamed, so a reader (or a killed make)
 // never sees half a file.
 #pragma once
 
