@@ -181,16 +181,14 @@ PlotArea plotArea(vtkChartXY* chart, int imageHeight_px) {
 std::vector<PlotArea> writeChartGrid(OffscreenContext& context, std::span<const ChartPanel> panels,
                                      const ChartLayout& layout, const std::filesystem::path& path) {
   if (panels.empty()) throw std::invalid_argument("chart grid: no panel to draw");
-  if (layout.columns < 1)
-    throw std::invalid_argument("chart grid: columns = " + std::to_string(layout.columns) +
-                                ": must be at least 1");
   for (std::size_t i = 0; i < panels.size(); ++i) validate(panels[i], i);
+  const detail::PanelGrid grid =
+      detail::panelGrid("chart grid", static_cast<int>(panels.size()), layout.columns,
+                        layout.panelWidth_px, layout.panelHeight_px, !layout.title.empty(),
+                        layout.titleBand_px);
   const int n = static_cast<int>(panels.size());
-  const int columns = std::min(layout.columns, n);
-  const int rows = (n + columns - 1) / columns;
-  const int band = layout.title.empty() ? 0 : layout.titleBand_px;
-  const int width = columns * layout.panelWidth_px;
-  const int height = rows * layout.panelHeight_px + band;
+  const int columns = grid.columns, rows = grid.rows, band = grid.band_px;
+  const int width = grid.width_px, height = grid.height_px;
   auto* win = context.beginFigure(width, height);
 
   auto view = vtkSmartPointer<vtkContextView>::New();

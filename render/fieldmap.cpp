@@ -115,9 +115,7 @@ vtkSmartPointer<vtkActor> scalarActor(const ScalarField& f, vtkLookupTable* lut,
   mapper->InterpolateScalarsBeforeMappingOff();
   auto actor = vtkSmartPointer<vtkActor>::New();
   actor->SetMapper(mapper);
-  actor->GetProperty()->SetAmbient(1.0);
-  actor->GetProperty()->SetDiffuse(0.0);
-  actor->GetProperty()->SetSpecular(0.0);
+  detail::makeUnlit(actor);
   return actor;
 }
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include <vtkActor.h>
 #include <vtkCamera.h>
@@ -26,10 +28,28 @@ vtkSmartPointer<vtkActor> flatActor(vtkPolyData* poly, const Rgb& colour) {
   double c[3];
   toUnit(colour, c);
   actor->GetProperty()->SetColor(c);
-  actor->GetProperty()->SetAmbient(1.0);  // unlit: the colour we ask for is the colour we get
+  makeUnlit(actor);
+  return actor;
+}
+
+void makeUnlit(vtkActor* actor) {
+  actor->GetProperty()->SetAmbient(1.0);
   actor->GetProperty()->SetDiffuse(0.0);
   actor->GetProperty()->SetSpecular(0.0);
-  return actor;
+}
+
+PanelGrid panelGrid(const char* what, int n, int columns, int panelWidth_px, int panelHeight_px,
+                    bool titled, int titleBand_px) {
+  if (columns < 1)
+    throw std::invalid_argument(std::string(what) + ": columns = " + std::to_string(columns) +
+                                ": must be at least 1");
+  PanelGrid g;
+  g.columns = std::min(columns, n);
+  g.rows = (n + g.columns - 1) / g.columns;
+  g.band_px = titled ? titleBand_px : 0;
+  g.width_px = g.columns * panelWidth_px;
+  g.height_px = g.rows * panelHeight_px + g.band_px;
+  return g;
 }
 
 namespace {

@@ -21,6 +21,19 @@ inline void toUnit(const Rgb& c, double out[3]) {
   out[2] = c.b / 255.0;
 }
 
+// Sizes of a figure of n panels laid out row by row (chart grids, snapshot panels). Throws
+// std::invalid_argument naming `what` when columns < 1.
+struct PanelGrid {
+  int columns = 1, rows = 1;
+  int band_px = 0;            // title band above the panels (0 without a title)
+  int width_px = 0, height_px = 0;
+};
+PanelGrid panelGrid(const char* what, int n, int columns, int panelWidth_px, int panelHeight_px,
+                    bool titled, int titleBand_px);
+
+// Ambient 1, no diffuse or specular: the colour (or the lookup table's) shows as given.
+void makeUnlit(vtkActor* actor);
+
 // An unlit actor of one colour (the colour we ask for is the colour we get).
 vtkSmartPointer<vtkActor> flatActor(vtkPolyData* poly, const Rgb& colour);
 

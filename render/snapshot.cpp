@@ -117,9 +117,7 @@ vtkSmartPointer<vtkActor> beadActor(const Beads& b, const SnapshotStyle& style) 
   mapper->ScalarVisibilityOn();
   auto actor = vtkSmartPointer<vtkActor>::New();
   actor->SetMapper(mapper);
-  actor->GetProperty()->SetAmbient(1.0);
-  actor->GetProperty()->SetDiffuse(0.0);
-  actor->GetProperty()->SetSpecular(0.0);
+  detail::makeUnlit(actor);
   return actor;
 }
 
@@ -215,16 +213,14 @@ void writeSnapshotPanels(OffscreenContext& context, std::span<const SnapshotScen
                          const PanelLayout& layout, const SnapshotStyle& style,
                          const std::filesystem::path& path) {
   if (panels.empty()) throw std::invalid_argument("snapshot panels: no panel to draw");
-  if (layout.columns < 1)
-    throw std::invalid_argument("snapshot panels: columns = " + std::to_string(layout.columns) +
-                                ": must be at least 1");
   for (const auto& p : panels) validate(p);
+  const detail::PanelGrid grid =
+      detail::panelGrid("snapshot panels", static_cast<int>(panels.size()), layout.columns,
+                        layout.panelWidth_px, layout.panelHeight_px, !layout.title.empty(),
+                        layout.titleBand_px);
   const int n = static_cast<int>(panels.size());
-  const int columns = std::min(layout.columns, n);
-  const int rows = (n + columns - 1) / columns;
-  const int band = layout.title.empty() ? 0 : layout.titleBand_px;
-  const int width = columns * layout.panelWidth_px;
-  const int height = rows * layout.panelHeight_px + band;
+  const int columns = grid.columns, band = grid.band_px;
+  const int width = grid.width_px, height = grid.height_px;
   auto* win = context.beginFigure(width, height);
 
   double bg[3];
