@@ -624,18 +624,16 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
                  "dynamic angle of repose (degrees)",
                  [](const RunEntry& e) { return e.a.summary.reposeAngle_deg; }, false, {});
              panel.title = "Dynamic angle of repose";
-             render::Series sim("paper simulation, 2 rpm", {2.0}, {33.5});
-             sim.colour = render::Rgb{0, 0, 0};
-             sim.line = false;
-             sim.markers = true;
-             sim.markerSize_px = 12;
-             render::Series exp("paper experiment, 2 rpm", {2.0}, {34.5});
-             exp.colour = render::Rgb{120, 120, 120};
-             exp.line = false;
-             exp.markers = true;
-             exp.markerSize_px = 12;
-             panel.series.push_back(sim);
-             panel.series.push_back(exp);
+             auto paperPoint = [](const char* label, double angle_deg, std::uint8_t grey) {
+               render::Series s(label, {2.0}, {angle_deg});
+               s.colour = render::Rgb{grey, grey, grey};
+               s.line = false;
+               s.markers = true;
+               s.markerSize_px = 12;
+               return s;
+             };
+             panel.series.push_back(paperPoint("paper simulation, 2 rpm", 33.5, 0));
+             panel.series.push_back(paperPoint("paper experiment, 2 rpm", 34.5, 120));
              panel.legendCorner = render::ChartPanel::LegendCorner::BottomLeft;
              render::writeChart(ctx, panel, 1200, 800, p);
            });
