@@ -634,7 +634,7 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
              };
              panel.series.push_back(paperPoint("paper simulation, 2 rpm", 33.5, 0));
              panel.series.push_back(paperPoint("paper experiment, 2 rpm", 34.5, 120));
-             panel.legendCorner = render::ChartPanel::LegendCorner::BottomLeft;
+             panel.legendCorner = render::ChartPanel::LegendCorner::TopLeft;
              render::writeChart(ctx, panel, 1200, 800, p);
            });
     figure("final_index_vs_rpm.png",
