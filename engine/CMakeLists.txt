@@ -13,3 +13,10 @@ option(DRUMSEG_ENGINE_CLONES "Runtime-dispatched AVX2/AVX-512 contact law in the
 if(DRUMSEG_ENGINE_CLONES)
   target_compile_definitions(drumseg_engine PRIVATE DRUMSEG_ENGINE_CLONES)
 endif()
+# GCC's generic tuning emulates gathers with scalar loads and shuffles; the contact law gathers
+# 20 values per contact, and real vgatherdpd makes it ~8 % faster (same values loaded, same bits).
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag("-mtune-ctrl=use_gather_2parts,use_gather_4parts,use_gather" DRUMSEG_HAS_GATHER_TUNE)
+if(DRUMSEG_HAS_GATHER_TUNE)
+  target_compile_options(drumseg_engine PRIVATE -mtune-ctrl=use_gather_2parts,use_gather_4parts,use_gather)
+endif()

@@ -63,12 +63,13 @@ struct PairBuffers {
     Hx, Hy, Hz, Fx, Fy, Fz, Tix, Tiy, Tiz, Tjx, Tjy, Tjz, Delta, MinR, kFields
   };
   static constexpr int kChunk = 128;  // entries per chunk (plus one particle's): fits L1
+  static constexpr int kPad = 8;      // the contact law runs on multiples of 8 slots (AVX-512)
   std::size_t capacity = 0;           // slots per field
   std::vector<double> data;
   std::vector<std::int32_t> k, i, j, clear;
   std::vector<double> acc;  // 6 per particle of a chunk: its own force and torque sums
   void ensure(int maxRowEntries) {
-    const std::size_t want = kChunk + static_cast<std::size_t>(maxRowEntries);
+    const std::size_t want = kChunk + static_cast<std::size_t>(maxRowEntries) + kPad;
     if (want <= capacity) return;
     capacity = (want + 7) & ~std::size_t{7};
     data.assign(capacity * kFields, 0.0);
@@ -197,6 +198,8 @@ for (int c = 0; c < m; ++c) {
 DRUMSEG_CONTACT_CLONES void contactLawFixed(const ContactLawArgs& a, int m) { contactLawBody<false>(a, m); }
 DRUMSEG_CONTACT_CLONES void contactLawPerPair(const ContactLawArgs& a, int m) { contactLawBody<true>(a, m); }
 
+constexpr int kPrefetchAhead = 16;  // list entries
+
 // Pass 1 of the pair loop over the list entries k0..k1-1: the distance test, branch-free. Every
 // entry is written to the next contact slot, which is kept (m advances) when the spheres
 // touch; the other entries are listed in `clear` (their springs are reset). Returns m.
@@ -207,6 +210,8 @@ inline int distancePass(const double* __restrict P, const std::int32_t* __restri
                         int& nClearOut) {
   int m = 0, nClear = 0;
   for (std::int32_t k = k0; k < k1; ++k) {
+    // The partner's record a few entries ahead: slab s+1 is not in cache yet.
+    __builtin_prefetch(P + kStride * nb[std::min(k + kPrefetchAhead, k1 - 1)]);
     const std::int32_t pi = row[k], j = nb[k];
     const double dx = P[kStride * pi] - P[kStride * j], dy = P[kStride * pi + 1] - P[kStride * j + 1];
     const double dz = P[kStride * pi + 2] - P[kStride * j + 2];
@@ -348,16 +353,22 @@ struct Simulation::Impl {
   std::vector<PairBuffers> pairBuffers; // per thread
   bool listValid = false;
   bool forcesValid = false;
-  bool historyMapPending = false;  // histMap* hold the springs of a list dropped by addParticle
+  // addParticle appends particles, so the list of the particles before it stays valid for
+  // finding their springs again at the next rebuild (listValid is false meanwhile).
+  bool historyKept = false;
   std::int64_t rebuilds = 0;
 
   // Scratch reused across rebuilds (no allocation in the steady state).
-  std::vector<std::int32_t> cellOf, cellStart, perm, histMapOffset, histMapPartner;
-  std::vector<double> histMapXi, scratchD;
+  std::vector<std::int32_t> cellOf, cellStart, perm;
+  std::vector<std::int32_t> prevOffset, prevNbr;  // the list before the rebuild, old indices
+  std::vector<double> prevHist;
+  std::vector<double> scanPos;  // x, y, z, r per particle, sorted: the candidate scan's input
+  std::vector<double> scratchD;
   std::vector<std::uint8_t> scratchB;
   std::vector<std::int32_t> scratchI;
   std::vector<std::vector<std::int32_t>> slabNbr, slabCount;
   std::vector<std::vector<double>> slabHist;
+  std::vector<std::int32_t> slabEntries;  // entries found in each slab (slabNbr has slack)
   int gridNx = 1, gridNy = 1, gridNz = 1;
   double cellX = 1, cellY = 1, cellZ = 1;
 
@@ -420,55 +431,26 @@ struct Simulation::Impl {
 
   // ---------------------------------------------------------------- neighbour list
 
-  // Old springs, keyed by the lower id, from the lower id's point of view.
-  void saveHistoryById() {
-    const std::size_t np = n();
-    if (!listValid) {
-      // Particles were added since the map was saved: they have no springs yet.
-      if (historyMapPending) histMapOffset.resize(np + 1, histMapOffset.empty() ? 0 : histMapOffset.back());
-      else histMapOffset.assign(np + 1, 0);
-      return;
-    }
-    histMapOffset.assign(np + 1, 0);
-    for (std::size_t i = 0; i < np; ++i) {
-      for (std::int32_t k = nbrOffset[i]; k < nbrOffset[i + 1]; ++k) {
-        const double* h = &hist[3 * k];
-        if (h[0] == 0.0 && h[1] == 0.0 && h[2] == 0.0) continue;
-        const std::int32_t lo = std::min(idOf[i], idOf[nbr[k]]);
-        ++histMapOffset[lo + 1];
-      }
-    }
-    for (std::size_t i = 0; i < np; ++i) histMapOffset[i + 1] += histMapOffset[i];
-    const std::int32_t total = histMapOffset[np];
-    histMapPartner.resize(total);
-    histMapXi.resize(3 * static_cast<std::size_t>(total));
-    scratchI.assign(histMapOffset.begin(), histMapOffset.end() - 1);
-    for (std::size_t i = 0; i < np; ++i) {
-      for (std::int32_t k = nbrOffset[i]; k < nbrOffset[i + 1]; ++k) {
-        const double* h = &hist[3 * k];
-        if (h[0] == 0.0 && h[1] == 0.0 && h[2] == 0.0) continue;
-        const std::int32_t a = idOf[i], b = idOf[nbr[k]];
-        const std::int32_t lo = std::min(a, b);
-        const double sign = a == lo ? 1.0 : -1.0;
-        const std::int32_t slot = scratchI[lo]++;
-        histMapPartner[slot] = std::max(a, b);
-        for (int d = 0; d < 3; ++d) histMapXi[3 * slot + d] = sign * h[d];
-      }
-    }
-  }
-
   template <typename T>
   void permute(std::vector<T>& a, int stride, std::vector<T>& tmp) {
-    const std::size_t np = n();
+    const std::int64_t np = static_cast<std::int64_t>(n());
     tmp.resize(a.size());
-    for (std::size_t i = 0; i < np; ++i)
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::int64_t i = 0; i < np; ++i)
       for (int d = 0; d < stride; ++d) tmp[stride * i + d] = a[stride * perm[i] + d];
     a.swap(tmp);
   }
 
   void rebuild() {
     const std::size_t np = n();
-    saveHistoryById();
+    // The old list (in the old order) is where the springs are found again.
+    std::int32_t prevN = 0;
+    if (listValid || historyKept) {
+      prevOffset.swap(nbrOffset);
+      prevNbr.swap(nbr);
+      prevHist.swap(hist);
+      prevN = static_cast<std::int32_t>(prevOffset.size()) - 1;
+    }
     ++rebuilds;
 
     // Grid over the drum's bounding box, cells at least one cutoff wide.
@@ -487,13 +469,15 @@ struct Simulation::Impl {
     // Stable counting sort by cell: spatial order for locality, and slabs for the colouring.
     cellOf.resize(np);
     cellStart.assign(nCells + 1, 0);
-    for (std::size_t i = 0; i < np; ++i) {
+    const std::int64_t npi = static_cast<std::int64_t>(np);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::int64_t i = 0; i < npi; ++i) {
       const int ix = std::clamp(static_cast<int>((kin[kStride * i] + R) / cellX), 0, gridNx - 1);
       const int iy = std::clamp(static_cast<int>((kin[kStride * i + 1] + R) / cellY), 0, gridNy - 1);
       const int iz = std::clamp(static_cast<int>((kin[kStride * i + 2] + 0.5 * L) / cellZ), 0, gridNz - 1);
       cellOf[i] = (ix * gridNy + iy) * gridNz + iz;
-      ++cellStart[cellOf[i] + 1];
     }
+    for (std::size_t i = 0; i < np; ++i) ++cellStart[cellOf[i] + 1];
     for (int c = 0; c < nCells; ++c) cellStart[c + 1] += cellStart[c];
     perm.resize(np);
     scratchI.assign(cellStart.begin(), cellStart.end() - 1);
@@ -517,21 +501,29 @@ struct Simulation::Impl {
       species.swap(t);
     }
     permute(idOf, 1, scratchI);
-    for (std::size_t i = 0; i < np; ++i) indexOf[idOf[i]] = static_cast<std::int32_t>(i);
     x0.resize(3 * np);
-    for (std::size_t i = 0; i < np; ++i)
+    scanPos.resize(4 * np);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::int64_t i = 0; i < npi; ++i) {
+      indexOf[idOf[i]] = static_cast<std::int32_t>(i);
       for (int d = 0; d < 3; ++d) x0[3 * i + d] = kin[kStride * i + d];
+      for (int d = 0; d < 4; ++d) scanPos[4 * i + d] = kin[kStride * i + d];
+    }
 
-    // Half list per x slab, in parallel; springs found again by id pair.
+    // Half list per x slab, in parallel; springs found again in the old list.
     const int slabCells = gridNy * gridNz;
     slabBegin.resize(gridNx + 1);
     for (int s = 0; s <= gridNx; ++s) slabBegin[s] = cellStart[s * slabCells];
     slabNbr.resize(gridNx);
     slabCount.resize(gridNx);
     slabHist.resize(gridNx);
+    slabEntries.assign(gridNx, 0);
     const double skin = params.integration.skin_m;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-    for (int s = 0; s < gridNx; ++s) buildSlab(s, skin, rMax);
+    for (int s = 0; s < gridNx; ++s) {
+      buildSlab(s, skin, rMax);
+      findSprings(s, prevN);
+    }
 
     nbrOffset.resize(np + 1);
     nbrOffset[0] = 0;
@@ -549,11 +541,11 @@ struct Simulation::Impl {
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
     for (int s = 0; s < gridNx; ++s) {
       const std::size_t at = nbrOffset[slabBegin[s]];
-      std::copy(slabNbr[s].begin(), slabNbr[s].end(), nbr.begin() + at);
-      std::copy(slabHist[s].begin(), slabHist[s].end(), hist.begin() + 3 * at);
+      std::copy(slabNbr[s].begin(), slabNbr[s].begin() + slabEntries[s], nbr.begin() + at);
+      std::copy(slabHist[s].begin(), slabHist[s].begin() + 3 * slabEntries[s], hist.begin() + 3 * at);
     }
     listValid = true;
-    historyMapPending = false;
+    historyKept = false;
     computePairMass();
   }
 
@@ -579,21 +571,22 @@ struct Simulation::Impl {
   // r_i + r_max + skin (a small bead reaches few of the 13 cells sized for two big ones). The
   // boundary used is always the one i's cell shares with that cell, so a particle clamped into
   // an edge cell lies beyond it; the margin covers the rounding of the cell assignment.
+  // Candidates are read from the compact scanPos and appended without a branch (the slot is
+  // kept when they are in range), so slabNbr has slack beyond slabEntries[s].
   void buildSlab(int s, double skin, double rMax) {
     const double R = params.drum.radius_m, halfL = 0.5 * params.drum.length_m;
     const double margin = 1e-9 * (R + halfL);
     auto& out = slabNbr[s];
     auto& cnt = slabCount[s];
-    auto& hs = slabHist[s];
-    out.clear();
-    hs.clear();
     cnt.assign(slabBegin[s + 1] - slabBegin[s], 0);
+    const double* __restrict X = scanPos.data();
+    std::size_t used = 0;
     for (int iy = 0; iy < gridNy; ++iy) {
       for (int iz = 0; iz < gridNz; ++iz) {
         const int c = (s * gridNy + iy) * gridNz + iz;
         for (std::int32_t i = cellStart[c]; i < cellStart[c + 1]; ++i) {
-          const std::size_t before = out.size();
-          const double xi = kin[kStride * i], yi = kin[kStride * i + 1], zi = kin[kStride * i + 2], ri = kin[kStride * i + 3];
+          const std::size_t before = used;
+          const double xi = X[4 * i], yi = X[4 * i + 1], zi = X[4 * i + 2], ri = X[4 * i + 3];
           const double reach = ri + rMax + skin + margin, reach2 = reach * reach;
           // Squared distance from i to the neighbour slab, row and layer (0 for its own).
           const double gx = std::max(0.0, (-R + (s + 1) * cellX) - xi);
@@ -604,44 +597,86 @@ struct Simulation::Impl {
           const double ax2[2] = {0.0, gx * gx};
           const double ay2[3] = {gyLo * gyLo, 0.0, gyHi * gyHi};
           const double az2[3] = {gzLo * gzLo, 0.0, gzHi * gzHi};
-          auto scan = [&](std::int32_t jBegin, std::int32_t jEnd) {
-            for (std::int32_t j = jBegin; j < jEnd; ++j) {
-              const double dx = xi - kin[kStride * j], dy = yi - kin[kStride * j + 1], dz = zi - kin[kStride * j + 2];
-              const double rc = ri + kin[kStride * j + 3] + skin;
-              if (dx * dx + dy * dy + dz * dz < rc * rc) out.push_back(j);
-            }
-          };
-          scan(i + 1, cellStart[c + 1]);
-          // The 13 forward cells: (dx, dy, dz) with a positive linear offset.
+          // The candidate ranges: the rest of i's own cell, then the 13 forward cells
+          // (dx, dy, dz) with a positive linear offset that i can reach. Cells are stored z
+          // fastest, so the reachable cells of one (dx, dy) column are one index range: at most
+          // 5 ranges, long ones (a short loop per cell mispredicts its exit every time).
+          std::int32_t rb[5], re[5];
+          int nr = 0;
+          std::size_t bound = 0;
           for (int dxs = 0; dxs <= 1; ++dxs) {
             const int jx = s + dxs;
             if (jx >= gridNx) continue;
             for (int dys = (dxs ? -1 : 0); dys <= 1; ++dys) {
               const int jy = iy + dys;
               if (jy < 0 || jy >= gridNy) continue;
-              for (int dzs = (dxs || dys ? -1 : 1); dzs <= 1; ++dzs) {
+              const bool own = dxs == 0 && dys == 0;
+              int zLo = 2, zHi = -2;  // reachable dz of this column
+              for (int dzs = own ? 1 : -1; dzs <= 1; ++dzs) {
                 const int jz = iz + dzs;
                 if (jz < 0 || jz >= gridNz) continue;
                 if (ax2[dxs] + ay2[dys + 1] + az2[dzs + 1] >= reach2) continue;
-                const int cj = (jx * gridNy + jy) * gridNz + jz;
-                scan(cellStart[cj], cellStart[cj + 1]);
+                zLo = std::min(zLo, dzs);
+                zHi = std::max(zHi, dzs);
               }
+              const int col = (jx * gridNy + jy) * gridNz;
+              if (own) {
+                rb[nr] = i + 1;  // the rest of i's own cell, then dz = +1 if reachable
+                re[nr] = cellStart[zHi == 1 ? col + iz + 2 : c + 1];
+              } else {
+                if (zLo > zHi) continue;
+                rb[nr] = cellStart[col + iz + zLo];
+                re[nr] = cellStart[col + iz + zHi + 1];
+              }
+              bound += re[nr] - rb[nr];
+              ++nr;
             }
           }
-          cnt[i - slabBegin[s]] = static_cast<std::int32_t>(out.size() - before);
-          for (std::size_t q = before; q < out.size(); ++q) {
-            const std::int32_t a = idOf[i], b = idOf[out[q]];
-            const std::int32_t lo = std::min(a, b), hi = std::max(a, b);
-            double h[3] = {0, 0, 0};
-            for (std::int32_t m = histMapOffset[lo]; m < histMapOffset[lo + 1]; ++m) {
-              if (histMapPartner[m] == hi) {
-                const double sign = a == lo ? 1.0 : -1.0;
-                for (int d = 0; d < 3; ++d) h[d] = sign * histMapXi[3 * m + d];
-                break;
-              }
+          if (out.size() < used + bound) out.resize(std::max(2 * out.size(), used + bound + 1024));
+          std::int32_t* __restrict o = out.data();
+          for (int q = 0; q < nr; ++q) {
+            for (std::int32_t j = rb[q]; j < re[q]; ++j) {
+              const double dx = xi - X[4 * j], dy = yi - X[4 * j + 1], dz = zi - X[4 * j + 2];
+              const double rc = ri + X[4 * j + 3] + skin;
+              o[used] = j;
+              used += dx * dx + dy * dy + dz * dz < rc * rc;
             }
-            hs.insert(hs.end(), h, h + 3);
           }
+          cnt[i - slabBegin[s]] = static_cast<std::int32_t>(used - before);
+        }
+      }
+    }
+    slabEntries[s] = static_cast<std::int32_t>(used);
+  }
+
+  // The springs of slab s's new entries, from the old list: a pair (a, b) in the new order was
+  // (perm[a], perm[b]) before, stored once in the row of the lower old index as the spring of
+  // that particle relative to the other. Particles barely move between rebuilds, so the old
+  // rows are visited almost in order. Old indices >= prevN are particles added since.
+  void findSprings(int s, std::int32_t prevN) {
+    auto& hs = slabHist[s];
+    const std::size_t used = static_cast<std::size_t>(slabEntries[s]);
+    if (hs.size() < 3 * used) hs.resize(std::max(2 * hs.size(), 3 * used));
+    const std::int32_t* nb = slabNbr[s].data();
+    const std::int32_t* cnt = slabCount[s].data();
+    std::size_t q = 0;
+    for (std::int32_t i = slabBegin[s]; i < slabBegin[s + 1]; ++i) {
+      const std::int32_t oi = perm[i];
+      for (std::int32_t e = 0; e < cnt[i - slabBegin[s]]; ++e, ++q) {
+        const std::int32_t oj = perm[nb[q]];
+        const std::int32_t lo = std::min(oi, oj), hi = std::max(oi, oj);
+        double* h = &hs[3 * q];
+        h[0] = h[1] = h[2] = 0.0;
+        if (hi >= prevN) continue;
+        for (std::int32_t m = prevOffset[lo]; m < prevOffset[lo + 1]; ++m) {
+          if (prevNbr[m] != hi) continue;
+          const double* v = &prevHist[3 * m];
+          // A zero spring stays +0 (no -0 from the sign), as a fresh contact's.
+          if (v[0] != 0.0 || v[1] != 0.0 || v[2] != 0.0) {
+            const double sign = oi == lo ? 1.0 : -1.0;
+            for (int d = 0; d < 3; ++d) h[d] = sign * v[d];
+          }
+          break;
         }
       }
     }
@@ -833,9 +868,16 @@ struct Simulation::Impl {
       if constexpr (Update) {
         for (int q = 0; q < nClear; ++q) H[3 * clear[q]] = H[3 * clear[q] + 1] = H[3 * clear[q] + 2] = 0.0;
       }
-      // Pass 2.
-      if constexpr (PerPair) contactLawPerPair(law, m);
-      else contactLawFixed(law, m);
+      // Pass 2, on whole vectors: the slots past m repeat the first contact (their results are
+      // not used), so no scalar remainder loop runs.
+      const int mPad = (m + PairBuffers::kPad - 1) & ~(PairBuffers::kPad - 1);
+      for (int c = m; c < mPad; ++c) {
+        slotK[c] = slotK[0];
+        slotI[c] = slotI[0];
+        slotJ[c] = slotJ[0];
+      }
+      if constexpr (PerPair) contactLawPerPair(law, mPad);
+      else contactLawFixed(law, mPad);
       // Pass 3: health (rare), then the sums.
       if (anyOverlap(deltaA, minRA, overlapFraction, m)) [[unlikely]] {
         for (int c = 0; c < m; ++c)
@@ -1128,8 +1170,7 @@ std::int64_t Simulation::addParticle(const Eigen::Vector3d& position, double rad
     throw std::length_error("too many particles");
   // Keep the springs of the existing contacts: save them by id before the list goes.
   if (s.listValid) {
-    s.saveHistoryById();
-    s.historyMapPending = true;
+    s.historyKept = true;
     s.listValid = false;
   }
   const std::int32_t id = static_cast<std::int32_t>(s.n());
@@ -1204,7 +1245,7 @@ std::vector<std::uint8_t> Simulation::checkpoint() const {
   w.pod(s.angle_rad);
   w.pod(s.gravity);
   w.pod(s.rebuilds);
-  const std::uint8_t flags = (s.listValid ? 1 : 0) | (s.forcesValid ? 2 : 0);
+  const std::uint8_t flags = (s.listValid ? 1 : 0) | (s.forcesValid ? 2 : 0) | (s.historyKept ? 4 : 0);
   w.pod(flags);
   // The format keeps the separate arrays of the first engine (x y z r; v; w; F; T).
   w.vec(s.unpack(0, 4));
@@ -1257,6 +1298,7 @@ void Simulation::restore(const std::vector<std::uint8_t>& bytes) {
   r.pod(flags);
   t.listValid = flags & 1;
   t.forcesValid = flags & 2;
+  t.historyKept = flags & 4;
   std::vector<double> pr, vel, omg, frc, trq;
   r.vec(pr);
   r.vec(vel);
@@ -1290,7 +1332,10 @@ void Simulation::restore(const std::vector<std::uint8_t>& bytes) {
       frc.size() != 3 * np || trq.size() != 3 * np || t.idOf.size() != np ||
       t.wallXi.size() != 9 * np || (t.listValid && (t.nbrOffset.size() != np + 1 ||
                                                      t.hist.size() != 3 * t.nbr.size() ||
-                                                     static_cast<int>(t.slabBegin.size()) != t.gridNx + 1)))
+                                                     static_cast<int>(t.slabBegin.size()) != t.gridNx + 1)) ||
+      (t.historyKept && (t.nbrOffset.empty() || t.nbrOffset.size() > np + 1 ||
+                         static_cast<std::size_t>(t.nbrOffset.back()) != t.nbr.size() ||
+                         t.hist.size() != 3 * t.nbr.size())))
     throw std::invalid_argument("checkpoint: inconsistent sizes");
   t.kin.assign(kStride * np, 0.0);
   t.pack(pr, 0, 4);
@@ -1320,7 +1365,7 @@ std::size_t Simulation::memoryBytes() const {
                       b(s.invMass) + b(s.invInertia) + b(s.sqrtMass) + b(s.pairMass) + b(s.nbrRow) + b(s.species) + b(s.idOf) + b(s.indexOf) +
                       b(s.x0) + b(s.wallXi) + b(s.wallMask) + b(s.scratchB) + b(s.nbrOffset) + b(s.nbr) + b(s.hist) +
                       b(s.slabBegin) + b(s.cellOf) + b(s.cellStart) + b(s.perm) +
-                      b(s.histMapOffset) + b(s.histMapPartner) + b(s.histMapXi) + b(s.scratchD) +
+                      b(s.prevOffset) + b(s.prevNbr) + b(s.prevHist) + b(s.scanPos) + b(s.slabEntries) + b(s.scratchD) +
                       b(s.scratchI) + b(s.wallRecord);
   for (const auto& v : s.slabNbr) total += b(v);
   for (const auto& v : s.slabCount) total += b(v);
