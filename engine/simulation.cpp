@@ -353,6 +353,7 @@ struct Simulation::Impl {
   std::vector<PairBuffers> pairBuffers; // per thread
   bool listValid = false;
   bool forcesValid = false;
+  bool kickPending = false;  // the last step's second half kick is still to do (inside step())
   // addParticle appends particles, so the list of the particles before it stays valid for
   // finding their springs again at the next rebuild (listValid is false meanwhile).
   bool historyKept = false;
@@ -364,8 +365,14 @@ struct Simulation::Impl {
   std::vector<double> prevHist;
   std::vector<double> scanPos;  // x, y, z, r per particle, sorted: the candidate scan's input
   std::vector<double> scratchD;
-  std::vector<std::uint8_t> scratchB;
   std::vector<std::int32_t> scratchI;
+  // The rebuild's second copy of every per-particle array: it permutes into these and swaps.
+  struct Spares {
+    std::vector<double> kin, wallXi, mass, invMass, invInertia, sqrtMass;
+    std::vector<Species> species;
+    std::vector<std::int32_t> idOf;
+    std::vector<std::uint8_t> wallMask;
+  } spares;
   std::vector<std::vector<std::int32_t>> slabNbr, slabCount;
   std::vector<std::vector<double>> slabHist;
   std::vector<std::int32_t> slabEntries;  // entries found in each slab (slabNbr has slack)
@@ -453,14 +460,16 @@ struct Simulation::Impl {
     }
     ++rebuilds;
 
-    // Grid over the drum's bounding box, cells at least one cutoff wide.
+    // Grid over the drum's bounding box: cells at least one cutoff wide in x and y (an x slab
+    // of cells is the unit of the thread colouring) and half a cutoff in z, where the drum is
+    // thin and a z column of cells is one contiguous index range.
     double rMax = 0;
     for (std::size_t i = 0; i < np; ++i) rMax = std::max(rMax, kin[kStride * i + 3]);
     const double cutoff = 2.0 * rMax + params.integration.skin_m;
     const double R = params.drum.radius_m, L = params.drum.length_m;
     gridNx = std::max(1, static_cast<int>(2.0 * R / cutoff));
     gridNy = gridNx;
-    gridNz = std::max(1, static_cast<int>(L / cutoff));
+    gridNz = std::max(1, static_cast<int>(2.0 * L / cutoff));
     cellX = 2.0 * R / gridNx;
     cellY = 2.0 * R / gridNy;
     cellZ = L / gridNz;
@@ -483,32 +492,45 @@ struct Simulation::Impl {
     scratchI.assign(cellStart.begin(), cellStart.end() - 1);
     for (std::size_t i = 0; i < np; ++i) perm[scratchI[cellOf[i]]++] = static_cast<std::int32_t>(i);
 
-    permute(kin, kStride, scratchD);
-    permute(mass, 1, scratchD);
-    permute(invMass, 1, scratchD);
-    permute(invInertia, 1, scratchD);
-    permute(sqrtMass, 1, scratchD);
-    permute(wallXi, 3 * kWalls, scratchD);
-    {
-      scratchB.resize(np);
-      for (std::size_t i = 0; i < np; ++i) scratchB[i] = wallMask[perm[i]];
-      wallMask.swap(scratchB);
-    }
-    if (recordWall) permute(wallRecord, 3 * kWalls, scratchD);
-    {
-      std::vector<Species> t(np);
-      for (std::size_t i = 0; i < np; ++i) t[i] = species[perm[i]];
-      species.swap(t);
-    }
-    permute(idOf, 1, scratchI);
+    // Every per-particle array in one pass (into the spares, then swapped).
+    Spares& b = spares;
+    b.kin.resize(kin.size());
+    b.wallXi.resize(wallXi.size());
+    b.mass.resize(np);
+    b.invMass.resize(np);
+    b.invInertia.resize(np);
+    b.sqrtMass.resize(np);
+    b.species.resize(np);
+    b.idOf.resize(np);
+    b.wallMask.resize(np);
     x0.resize(3 * np);
     scanPos.resize(4 * np);
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (std::int64_t i = 0; i < npi; ++i) {
-      indexOf[idOf[i]] = static_cast<std::int32_t>(i);
-      for (int d = 0; d < 3; ++d) x0[3 * i + d] = kin[kStride * i + d];
-      for (int d = 0; d < 4; ++d) scanPos[4 * i + d] = kin[kStride * i + d];
+      const std::int64_t q = perm[i];
+      std::copy_n(&kin[kStride * q], kStride, &b.kin[kStride * i]);
+      std::copy_n(&wallXi[3 * kWalls * q], 3 * kWalls, &b.wallXi[3 * kWalls * i]);
+      b.mass[i] = mass[q];
+      b.invMass[i] = invMass[q];
+      b.invInertia[i] = invInertia[q];
+      b.sqrtMass[i] = sqrtMass[q];
+      b.species[i] = species[q];
+      b.idOf[i] = idOf[q];
+      b.wallMask[i] = wallMask[q];
+      indexOf[idOf[q]] = static_cast<std::int32_t>(i);
+      for (int d = 0; d < 3; ++d) x0[3 * i + d] = kin[kStride * q + d];
+      for (int d = 0; d < 4; ++d) scanPos[4 * i + d] = kin[kStride * q + d];
     }
+    kin.swap(b.kin);
+    wallXi.swap(b.wallXi);
+    mass.swap(b.mass);
+    invMass.swap(b.invMass);
+    invInertia.swap(b.invInertia);
+    sqrtMass.swap(b.sqrtMass);
+    species.swap(b.species);
+    idOf.swap(b.idOf);
+    wallMask.swap(b.wallMask);
+    if (recordWall) permute(wallRecord, 3 * kWalls, scratchD);
 
     // Half list per x slab, in parallel; springs found again in the old list.
     const int slabCells = gridNy * gridNz;
@@ -592,13 +614,14 @@ struct Simulation::Impl {
           const double gx = std::max(0.0, (-R + (s + 1) * cellX) - xi);
           const double gyLo = std::max(0.0, yi - (-R + iy * cellY));
           const double gyHi = std::max(0.0, (-R + (iy + 1) * cellY) - yi);
-          const double gzLo = std::max(0.0, zi - (-halfL + iz * cellZ));
-          const double gzHi = std::max(0.0, (-halfL + (iz + 1) * cellZ) - zi);
+          const double zBottom = -halfL + iz * cellZ;  // of i's cell
+          const double gz[5] = {std::max(0.0, zi - (zBottom - cellZ)), std::max(0.0, zi - zBottom), 0.0,
+                                std::max(0.0, (zBottom + cellZ) - zi), std::max(0.0, (zBottom + 2.0 * cellZ) - zi)};
           const double ax2[2] = {0.0, gx * gx};
           const double ay2[3] = {gyLo * gyLo, 0.0, gyHi * gyHi};
-          const double az2[3] = {gzLo * gzLo, 0.0, gzHi * gzHi};
-          // The candidate ranges: the rest of i's own cell, then the 13 forward cells
-          // (dx, dy, dz) with a positive linear offset that i can reach. Cells are stored z
+          const double az2[5] = {gz[0] * gz[0], gz[1] * gz[1], 0.0, gz[3] * gz[3], gz[4] * gz[4]};
+          // The candidate ranges: the rest of i's own cell, then the forward cells (dx, dy in
+          // -1..1, dz in -2..2, positive linear offset) that i can reach. Cells are stored z
           // fastest, so the reachable cells of one (dx, dy) column are one index range: at most
           // 5 ranges, long ones (a short loop per cell mispredicts its exit every time).
           std::int32_t rb[5], re[5];
@@ -611,18 +634,18 @@ struct Simulation::Impl {
               const int jy = iy + dys;
               if (jy < 0 || jy >= gridNy) continue;
               const bool own = dxs == 0 && dys == 0;
-              int zLo = 2, zHi = -2;  // reachable dz of this column
-              for (int dzs = own ? 1 : -1; dzs <= 1; ++dzs) {
+              int zLo = 3, zHi = -3;  // reachable dz of this column
+              for (int dzs = own ? 1 : -2; dzs <= 2; ++dzs) {
                 const int jz = iz + dzs;
                 if (jz < 0 || jz >= gridNz) continue;
-                if (ax2[dxs] + ay2[dys + 1] + az2[dzs + 1] >= reach2) continue;
+                if (ax2[dxs] + ay2[dys + 1] + az2[dzs + 2] >= reach2) continue;
                 zLo = std::min(zLo, dzs);
                 zHi = std::max(zHi, dzs);
               }
               const int col = (jx * gridNy + jy) * gridNz;
               if (own) {
-                rb[nr] = i + 1;  // the rest of i's own cell, then dz = +1 if reachable
-                re[nr] = cellStart[zHi == 1 ? col + iz + 2 : c + 1];
+                rb[nr] = i + 1;  // the rest of i's own cell, then dz = +1, +2 if reachable
+                re[nr] = cellStart[zHi > 0 ? col + iz + zHi + 1 : c + 1];
               } else {
                 if (zLo > zHi) continue;
                 rb[nr] = cellStart[col + iz + zLo];
@@ -931,10 +954,14 @@ struct Simulation::Impl {
 
   // One velocity-Verlet step. The first half kick, the drift and the walls and gravity of the
   // new positions are one pass over the particles (each particle's own data only); then the
-  // list is rebuilt if needed (it re-sorts those forces with the particles), the pairs, and the
-  // second half kick with the health check.
+  // list is rebuilt if needed (it re-sorts those forces with the particles) and the pairs. The
+  // second half kick is left pending: the next step does it in its first pass (the two half
+  // kicks of one force, v = (v + a F) + a F, the same operations as two passes), and
+  // finishPending() does it after the last step, so the state between step() calls is whole.
+  // With kick2, the pass first ends the previous step, with its health check; a non-finite
+  // state found there stops the step before anything else (the state is then not whole).
   template <bool PerPair, bool Record>
-  void stepT() {
+  void stepT(bool kick2) {
     const std::int64_t np = static_cast<std::int64_t>(n());
     const double dt = params.integration.dt_s, half = 0.5 * dt;
     const double R = params.drum.radius_m, halfL = 0.5 * params.drum.length_m;
@@ -943,6 +970,7 @@ struct Simulation::Impl {
 #pragma omp parallel for schedule(static) reduction(max : maxDisp2) num_threads(threads)
     for (std::int64_t i = 0; i < np; ++i) {
       const double a = half * invMass[i], b = half * invInertia[i];
+      if (kick2) secondHalfKick(i, a, b);
       double disp2 = 0.0;
       for (int d = 0; d < 3; ++d) {
         kin[kStride * i + kVel + d] += a * kin[kStride * i + kFrc + d];
@@ -954,30 +982,42 @@ struct Simulation::Impl {
       maxDisp2 = std::max(maxDisp2, disp2);
       bodyForce<PerPair, true, Record>(i, R, halfL);
     }
+    if (flag.rank == 3) return;
     ++stepCount;
     time_s = static_cast<double>(stepCount) * dt;
     angle_rad += omegaDrum_radps * dt;
     const double halfSkin = 0.5 * params.integration.skin_m;
     if (!listValid || maxDisp2 > halfSkin * halfSkin) rebuild();
     pairForces<PerPair, true>();
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (std::int64_t i = 0; i < np; ++i) {
-      const double a = half * invMass[i], b = half * invInertia[i];
-      double sum = 0.0;
-      for (int d = 0; d < 3; ++d) {
-        kin[kStride * i + kVel + d] += a * kin[kStride * i + kFrc + d];
-        kin[kStride * i + kOmg + d] += b * kin[kStride * i + kTrq + d];
-        sum += kin[kStride * i + kVel + d] + kin[kStride * i + kOmg + d] + kin[kStride * i + d];
-      }
-      if (!std::isfinite(sum)) record(3, idOf[i], -1, sum, 0.0);
+    kickPending = true;
+  }
+
+  // v += F/m dt/2, w += T/I dt/2 with the forces at the end of the step; health check.
+  inline void secondHalfKick(std::int64_t i, double a, double b) {
+    double sum = 0.0;
+    for (int d = 0; d < 3; ++d) {
+      kin[kStride * i + kVel + d] += a * kin[kStride * i + kFrc + d];
+      kin[kStride * i + kOmg + d] += b * kin[kStride * i + kTrq + d];
+      sum += kin[kStride * i + kVel + d] + kin[kStride * i + kOmg + d] + kin[kStride * i + d];
     }
+    if (!std::isfinite(sum)) [[unlikely]] record(3, idOf[i], -1, sum, 0.0);
+  }
+
+  void finishPending() {
+    if (!kickPending) return;
+    const std::int64_t np = static_cast<std::int64_t>(n());
+    const double half = 0.5 * params.integration.dt_s;
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::int64_t i = 0; i < np; ++i) secondHalfKick(i, half * invMass[i], half * invInertia[i]);
+    kickPending = false;
   }
 
   void stepOnce() {
     if (!forcesValid) computeInitialForces();  // history untouched
-    const bool pp = perPairStiffness;
-    if (recordWall) pp ? stepT<true, true>() : stepT<false, true>();
-    else pp ? stepT<true, false>() : stepT<false, false>();
+    const bool pp = perPairStiffness, k2 = kickPending;
+    kickPending = false;
+    if (recordWall) pp ? stepT<true, true>(k2) : stepT<false, true>(k2);
+    else pp ? stepT<true, false>(k2) : stepT<false, false>(k2);
   }
 
   Health healthFromFlag() const {
@@ -1203,8 +1243,13 @@ Health Simulation::step(std::int64_t nSteps) {
   s.flag = HealthFlag{};
   for (std::int64_t k = 0; k < nSteps; ++k) {
     s.stepOnce();
-    if (s.flag.rank != 0) return s.healthFromFlag();
+    if (s.flag.rank != 0) {
+      s.finishPending();
+      return s.healthFromFlag();
+    }
   }
+  s.finishPending();
+  if (s.flag.rank != 0) return s.healthFromFlag();
   Health h;
   h.step = s.stepCount;
   return h;
@@ -1363,10 +1408,13 @@ std::size_t Simulation::memoryBytes() const {
   auto b = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
   std::size_t total = b(s.kin) + b(s.mass) +
                       b(s.invMass) + b(s.invInertia) + b(s.sqrtMass) + b(s.pairMass) + b(s.nbrRow) + b(s.species) + b(s.idOf) + b(s.indexOf) +
-                      b(s.x0) + b(s.wallXi) + b(s.wallMask) + b(s.scratchB) + b(s.nbrOffset) + b(s.nbr) + b(s.hist) +
+                      b(s.x0) + b(s.wallXi) + b(s.wallMask) + b(s.nbrOffset) + b(s.nbr) + b(s.hist) +
                       b(s.slabBegin) + b(s.cellOf) + b(s.cellStart) + b(s.perm) +
                       b(s.prevOffset) + b(s.prevNbr) + b(s.prevHist) + b(s.scanPos) + b(s.slabEntries) + b(s.scratchD) +
                       b(s.scratchI) + b(s.wallRecord);
+  const auto& sp = s.spares;
+  total += b(sp.kin) + b(sp.wallXi) + b(sp.mass) + b(sp.invMass) + b(sp.invInertia) + b(sp.sqrtMass) +
+           b(sp.species) + b(sp.idOf) + b(sp.wallMask);
   for (const auto& v : s.slabNbr) total += b(v);
   for (const auto& v : s.slabCount) total += b(v);
   for (const auto& v : s.slabHist) total += b(v);

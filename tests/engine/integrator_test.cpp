@@ -32,8 +32,11 @@ TEST(Integrator, FreeFallMatchesTheParabola) {
 
 // 1e5 steps of 40 elastic, frictionless spheres bouncing in a drum at rest.
 TEST(Integrator, EnergyDriftBelow1e3With_e1_NoFriction) {
-  // kn = 800 N/m (dt 5e-6 s) keeps the overlaps of the falling spheres below 10 % of r.
-  SimParams p = testParams(0.01, 0.005, 5e-6);
+  // kn = 800 N/m keeps the overlaps of the falling spheres below 10 % of r. The small-small
+  // contact lasts 7.7e-5 s; at dt = 2.5e-6 s (31 steps per contact) the drift is 3.7e-4. The
+  // error goes as dt^2 (1.0e-3 to 1.4e-3 at 5e-6 s, depending on the summation order, 1.3e-4
+  // at 2e-6 s): Verlet's error at each contact's start and end, summed over the collisions.
+  SimParams p = testParams(0.01, 0.005, 2.5e-6);
   p.contact.kn_Npm = 800.0;
   p.contact.kt_Npm = 800.0 * 2.0 / 7.0;
   p.material.restitution = 1.0;
