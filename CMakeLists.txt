@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(drumseg VERSION 0.1.0 LANGUAGES C CXX)
+project(drumseg VERSION 0.2.0 LANGUAGES C CXX)
 
 # drumseg: DEM reproduction of radial segregation in a quasi-2D rotating drum.
 # One library per top-level code folder: drumseg_engine, drumseg_render, drumseg_study;
