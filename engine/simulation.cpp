@@ -199,6 +199,9 @@ DRUMSEG_CONTACT_CLONES void contactLawFixed(const ContactLawArgs& a, int m) { co
 DRUMSEG_CONTACT_CLONES void contactLawPerPair(const ContactLawArgs& a, int m) { contactLawBody<true>(a, m); }
 
 constexpr int kPrefetchAhead = 16;  // list entries
+// Particles per piece of work in the per-particle passes: handed out dynamically, so a thread
+// whose core is shared with another process (this VM's cores are) does less of the step.
+constexpr int kParticleChunk = 1024;
 
 // Pass 1 of the pair loop over the list entries k0..k1-1: the distance test, branch-free. Every
 // entry is written to the next contact slot, which is kept (m advances) when the spheres
@@ -935,7 +938,7 @@ struct Simulation::Impl {
     const std::int64_t np = static_cast<std::int64_t>(n());
     const double R = params.drum.radius_m, halfL = 0.5 * params.drum.length_m;
     if (Record) wallRecord.resize(9 * n(), 0.0);
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, kParticleChunk) num_threads(threads)
     for (std::int64_t i = 0; i < np; ++i) bodyForce<PerPair, Update, Record>(i, R, halfL);
     pairForces<PerPair, Update>();
   }
@@ -967,7 +970,7 @@ struct Simulation::Impl {
     const double R = params.drum.radius_m, halfL = 0.5 * params.drum.length_m;
     if (Record) wallRecord.resize(9 * n(), 0.0);
     double maxDisp2 = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : maxDisp2) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, kParticleChunk) reduction(max : maxDisp2) num_threads(threads)
     for (std::int64_t i = 0; i < np; ++i) {
       const double a = half * invMass[i], b = half * invInertia[i];
       if (kick2) secondHalfKick(i, a, b);
@@ -1007,7 +1010,7 @@ struct Simulation::Impl {
     if (!kickPending) return;
     const std::int64_t np = static_cast<std::int64_t>(n());
     const double half = 0.5 * params.integration.dt_s;
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, kParticleChunk) num_threads(threads)
     for (std::int64_t i = 0; i < np; ++i) secondHalfKick(i, half * invMass[i], half * invInertia[i]);
     kickPending = false;
   }
