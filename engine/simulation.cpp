@@ -4,14 +4,16 @@
 // cell (x slab outermost) at every neighbour rebuild; idOf_/indexOf_ map internal index <-> id.
 // The neighbour list is a flat half list (CSR: offset per particle, neighbour indices), every
 // pair once with j > i, within r_i + r_j + skin; tangential springs live beside it and are
-// carried across rebuilds by (lower id, higher id). Wall springs are per particle (cylinder,
-// back, front), 3 doubles each, and travel with the particle.
+// carried across rebuilds through the old list (looked up by the pair's old indices). Wall
+// springs are per particle (cylinder, back, front), 3 doubles each, and travel with the
+// particle.
 //
 // Order of one step (velocity Verlet, kick-drift-kick, translation and rotation):
 //   v += F/m dt/2, w += T/I dt/2; x += v dt; drum angle += Omega dt;
 //   rebuild if any particle moved more than skin/2 since the last build;
 //   F = m g + walls + pairs (history updated with the half-step velocities, as LAMMPS does);
 //   v += F/m dt/2, w += T/I dt/2; health check.
+// Inside one step(n) call the last line is done in the next step's first pass.
 //
 // Threads without write conflicts: the half list only reaches from a cell's x slab into the
 // same or the next slab, so the pair loop runs over slabs in two colours (even slabs write
