@@ -64,7 +64,7 @@ struct PairBuffers {
   enum Field {
     Hx, Hy, Hz, Fx, Fy, Fz, Tix, Tiy, Tiz, Tjx, Tjy, Tjz, Delta, MinR, kFields
   };
-  static constexpr int kChunk = 256;  // entries per chunk (plus one particle's): fits L1
+  static constexpr int kChunk = 256;  // entries per chunk (plus one particle's): ~L1 size
   static constexpr int kPad = 8;      // the contact law runs on multiples of 8 slots (AVX-512)
   std::size_t capacity = 0;           // slots per field
   std::vector<double> data;
