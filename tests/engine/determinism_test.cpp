@@ -2,7 +2,6 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
-#include <random>
 
 #include "engine/simulation.h"
 #include "tests/engine/engine_test_util.h"
@@ -19,21 +18,7 @@ Simulation scene(int threads) {
   p.drum.rpm = 30.0;
   p.integration.threads = threads;
   Simulation sim(p);
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::vector<Eigen::Vector3d> placed;
-  std::vector<double> radii;
-  while (placed.size() < 400) {
-    const double r = placed.size() % 3 ? 0.43e-3 : 0.9e-3;
-    const Eigen::Vector3d x(u(rng) * 0.011, u(rng) * 0.011, u(rng) * (0.0025 - r - 1e-5));
-    if (std::hypot(x.x(), x.y()) > 0.012 - r - 1e-5) continue;
-    bool ok = true;
-    for (std::size_t k = 0; k < placed.size() && ok; ++k) ok = (placed[k] - x).norm() > r + radii[k];
-    if (!ok) continue;
-    placed.push_back(x);
-    radii.push_back(r);
-    sim.addParticle(x, r, r > 0.5e-3 ? Species::Big : Species::Small);
-  }
+  testing::dropBeads(sim, 11, 400, 0.011, [](std::size_t k) { return k % 3 ? 0.43e-3 : 0.9e-3; });
   return sim;
 }
 

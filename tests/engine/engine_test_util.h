@@ -4,7 +4,10 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+#include <random>
+#include <vector>
 
 #include "engine/params.h"
 #include "engine/simulation.h"
@@ -29,6 +32,32 @@ inline FrameState stateOf(const Simulation& sim) {
   FrameState s;
   sim.copyState(s);
   return s;
+}
+
+// Drops `count` beads at random positions without overlap: x, y within +-halfWidth_m and inside
+// the cylinder, z clear of the plates; bead k gets radius radiusOf(k) (Big above 0.5 mm) and,
+// with speed_mps > 0, a velocity with random components in [-speed_mps, speed_mps].
+template <typename RadiusOf>
+void dropBeads(Simulation& sim, std::uint64_t seed, std::size_t count, double halfWidth_m,
+               RadiusOf radiusOf, double speed_mps = 0.0) {
+  const double R = sim.params().drum.radius_m, halfL = 0.5 * sim.params().drum.length_m;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Eigen::Vector3d> placed;
+  std::vector<double> radii;
+  while (placed.size() < count) {
+    const double r = radiusOf(placed.size());
+    const Eigen::Vector3d x(u(rng) * halfWidth_m, u(rng) * halfWidth_m, u(rng) * (halfL - r - 1e-5));
+    if (std::hypot(x.x(), x.y()) > R - r - 1e-5) continue;
+    bool ok = true;
+    for (std::size_t k = 0; k < placed.size() && ok; ++k) ok = (placed[k] - x).norm() > r + radii[k];
+    if (!ok) continue;
+    placed.push_back(x);
+    radii.push_back(r);
+    const Species species = r > 0.5e-3 ? Species::Big : Species::Small;
+    if (speed_mps > 0.0) sim.addParticle(x, r, species, Eigen::Vector3d(u(rng), u(rng), u(rng)) * speed_mps);
+    else sim.addParticle(x, r, species);
+  }
 }
 
 }  // namespace drumseg::testing

@@ -1,7 +1,6 @@
 // Integrator: free fall against the parabola, energy conservation with e = 1 and no friction.
 #include <gtest/gtest.h>
 
-#include <random>
 
 #include "engine/simulation.h"
 #include "tests/engine/engine_test_util.h"
@@ -42,22 +41,7 @@ TEST(Integrator, EnergyDriftBelow1e3With_e1_NoFriction) {
   p.material.restitution = 1.0;
   p.material.muParticle = p.material.muCylinder = p.material.muFaceplate = 0.0;
   Simulation sim(p);
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::vector<Eigen::Vector3d> placed;
-  std::vector<double> radii;
-  while (placed.size() < 40) {
-    const double r = placed.size() % 2 ? 0.45e-3 : 0.9e-3;
-    const Eigen::Vector3d x(u(rng) * 0.008, u(rng) * 0.008, u(rng) * (0.0025 - r - 1e-5));
-    if (std::hypot(x.x(), x.y()) > 0.01 - r - 1e-5) continue;
-    bool ok = true;
-    for (std::size_t k = 0; k < placed.size(); ++k) ok &= (placed[k] - x).norm() > r + radii[k];
-    if (!ok) continue;
-    placed.push_back(x);
-    radii.push_back(r);
-    sim.addParticle(x, r, r > 0.5e-3 ? Species::Big : Species::Small,
-                    Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.1);
-  }
+  testing::dropBeads(sim, 7, 40, 0.008, [](std::size_t k) { return k % 2 ? 0.45e-3 : 0.9e-3; }, 0.1);
   ASSERT_TRUE(sim.step(1).ok());
   const double e0 = sim.kineticEnergy_J() + sim.potentialEnergy_J();
   double worst = 0;
