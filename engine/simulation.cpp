@@ -343,7 +343,9 @@ struct Simulation::Impl {
   std::vector<Species> species;
   std::vector<std::int32_t> idOf;     // internal index -> id
   std::vector<std::int32_t> indexOf;  // id -> internal index
-  std::vector<double> x0;             // positions at the last rebuild (3 per particle)
+  // x, y, z, r per particle at the last rebuild (4 doubles): the reference of the skin test
+  // and the compact input of the candidate scan.
+  std::vector<double> built;
   std::vector<double> wallXi;         // 3 walls x 3 doubles per particle
   std::vector<std::uint8_t> wallMask; // bit w: the spring of wall w may be non-zero
 
@@ -368,8 +370,6 @@ struct Simulation::Impl {
   std::vector<std::int32_t> cellOf, cellStart, perm;
   std::vector<std::int32_t> prevOffset, prevNbr;  // the list before the rebuild, old indices
   std::vector<double> prevHist;
-  std::vector<double> scanPos;  // x, y, z, r per particle, sorted: the candidate scan's input
-  std::vector<double> scratchD;
   std::vector<std::int32_t> scratchI;
   // The rebuild's second copy of every per-particle array: it permutes into these and swaps.
   struct Spares {
@@ -377,6 +377,7 @@ struct Simulation::Impl {
     std::vector<Species> species;
     std::vector<std::int32_t> idOf;
     std::vector<std::uint8_t> wallMask;
+    std::vector<double> wallRecord;
   } spares;
   std::vector<std::vector<std::int32_t>> slabNbr, slabCount;
   std::vector<std::vector<double>> slabHist;
@@ -443,16 +444,6 @@ struct Simulation::Impl {
 
   // ---------------------------------------------------------------- neighbour list
 
-  template <typename T>
-  void permute(std::vector<T>& a, int stride, std::vector<T>& tmp) {
-    const std::int64_t np = static_cast<std::int64_t>(n());
-    tmp.resize(a.size());
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (std::int64_t i = 0; i < np; ++i)
-      for (int d = 0; d < stride; ++d) tmp[stride * i + d] = a[stride * perm[i] + d];
-    a.swap(tmp);
-  }
-
   void rebuild() {
     const std::size_t np = n();
     // The old list (in the old order) is where the springs are found again.
@@ -508,8 +499,9 @@ struct Simulation::Impl {
     b.species.resize(np);
     b.idOf.resize(np);
     b.wallMask.resize(np);
-    x0.resize(3 * np);
-    scanPos.resize(4 * np);
+    if (recordWall) b.wallRecord.resize(wallRecord.size());
+    built.resize(4 * np);
+    const bool rec = recordWall;
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (std::int64_t i = 0; i < npi; ++i) {
       const std::int64_t q = perm[i];
@@ -523,8 +515,8 @@ struct Simulation::Impl {
       b.idOf[i] = idOf[q];
       b.wallMask[i] = wallMask[q];
       indexOf[idOf[q]] = static_cast<std::int32_t>(i);
-      for (int d = 0; d < 3; ++d) x0[3 * i + d] = kin[kStride * q + d];
-      for (int d = 0; d < 4; ++d) scanPos[4 * i + d] = kin[kStride * q + d];
+      if (rec) std::copy_n(&wallRecord[3 * kWalls * q], 3 * kWalls, &b.wallRecord[3 * kWalls * i]);
+      std::copy_n(&kin[kStride * q], 4, &built[4 * i]);
     }
     kin.swap(b.kin);
     wallXi.swap(b.wallXi);
@@ -535,7 +527,7 @@ struct Simulation::Impl {
     species.swap(b.species);
     idOf.swap(b.idOf);
     wallMask.swap(b.wallMask);
-    if (recordWall) permute(wallRecord, 3 * kWalls, scratchD);
+    if (rec) wallRecord.swap(b.wallRecord);
 
     // Half list per x slab, in parallel; springs found again in the old list.
     const int slabCells = gridNy * gridNz;
@@ -598,7 +590,7 @@ struct Simulation::Impl {
   // r_i + r_max + skin (a small bead reaches few of the 13 cells sized for two big ones). The
   // boundary used is always the one i's cell shares with that cell, so a particle clamped into
   // an edge cell lies beyond it; the margin covers the rounding of the cell assignment.
-  // Candidates are read from the compact scanPos and appended without a branch (the slot is
+  // Candidates are read from the compact `built` and appended without a branch (the slot is
   // kept when they are in range), so slabNbr has slack beyond slabEntries[s].
   void buildSlab(int s, double skin, double rMax) {
     const double R = params.drum.radius_m, halfL = 0.5 * params.drum.length_m;
@@ -606,7 +598,7 @@ struct Simulation::Impl {
     auto& out = slabNbr[s];
     auto& cnt = slabCount[s];
     cnt.assign(slabBegin[s + 1] - slabBegin[s], 0);
-    const double* __restrict X = scanPos.data();
+    const double* __restrict X = built.data();
     std::size_t used = 0;
     for (int iy = 0; iy < gridNy; ++iy) {
       for (int iz = 0; iz < gridNz; ++iz) {
@@ -981,7 +973,7 @@ struct Simulation::Impl {
         kin[kStride * i + kVel + d] += a * kin[kStride * i + kFrc + d];
         kin[kStride * i + kOmg + d] += b * kin[kStride * i + kTrq + d];
         kin[kStride * i + d] += dt * kin[kStride * i + kVel + d];
-        const double u = kin[kStride * i + d] - x0[3 * i + d];
+        const double u = kin[kStride * i + d] - built[4 * i + d];
         disp2 += u * u;
       }
       maxDisp2 = std::max(maxDisp2, disp2);
@@ -1223,7 +1215,7 @@ std::int64_t Simulation::addParticle(const Eigen::Vector3d& position, double rad
                    radius_m * radius_m;
   s.kin.insert(s.kin.end(), {position.x(), position.y(), position.z(), radius_m, velocity.x(),
                              velocity.y(), velocity.z(), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0});
-  s.x0.insert(s.x0.end(), {position.x(), position.y(), position.z()});
+  s.built.insert(s.built.end(), {position.x(), position.y(), position.z(), radius_m});
   s.wallXi.insert(s.wallXi.end(), 9, 0.0);
   s.wallMask.push_back(0);
   if (s.recordWall) s.wallRecord.insert(s.wallRecord.end(), 9, 0.0);
@@ -1308,7 +1300,11 @@ std::vector<std::uint8_t> Simulation::checkpoint() const {
   w.vec(s.invInertia);
   w.vec(s.species);
   w.vec(s.idOf);
-  w.vec(s.x0);
+  {
+    std::vector<double> x0(3 * s.n());  // the format keeps the positions only
+    for (std::size_t i = 0; i < s.n(); ++i) std::copy_n(&s.built[4 * i], 3, &x0[3 * i]);
+    w.vec(x0);
+  }
   w.vec(s.wallXi);
   w.vec(s.nbrOffset);
   w.vec(s.nbr);
@@ -1360,7 +1356,8 @@ void Simulation::restore(const std::vector<std::uint8_t>& bytes) {
   r.vec(t.invInertia);
   r.vec(t.species);
   r.vec(t.idOf);
-  r.vec(t.x0);
+  std::vector<double> x0;
+  r.vec(x0);
   r.vec(t.wallXi);
   r.vec(t.nbrOffset);
   r.vec(t.nbr);
@@ -1379,7 +1376,7 @@ void Simulation::restore(const std::vector<std::uint8_t>& bytes) {
   t.cellZ = cells[2];
   const std::size_t np = t.mass.size();
   if (!r.done() || pr.size() != 4 * np || vel.size() != 3 * np || omg.size() != 3 * np ||
-      frc.size() != 3 * np || trq.size() != 3 * np || t.idOf.size() != np ||
+      frc.size() != 3 * np || trq.size() != 3 * np || t.idOf.size() != np || x0.size() != 3 * np ||
       t.wallXi.size() != 9 * np || (t.listValid && (t.nbrOffset.size() != np + 1 ||
                                                      t.hist.size() != 3 * t.nbr.size() ||
                                                      static_cast<int>(t.slabBegin.size()) != t.gridNx + 1)) ||
@@ -1393,6 +1390,11 @@ void Simulation::restore(const std::vector<std::uint8_t>& bytes) {
   t.pack(omg, kOmg, 3);
   t.pack(frc, kFrc, 3);
   t.pack(trq, kTrq, 3);
+  t.built.resize(4 * np);
+  for (std::size_t i = 0; i < np; ++i) {
+    std::copy_n(&x0[3 * i], 3, &t.built[4 * i]);
+    t.built[4 * i + 3] = pr[4 * i + 3];
+  }
   t.wallMask.assign(np, 0);
   for (std::size_t i = 0; i < np; ++i)
     for (int w = 0; w < kWalls; ++w)
@@ -1413,13 +1415,13 @@ std::size_t Simulation::memoryBytes() const {
   auto b = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
   std::size_t total = b(s.kin) + b(s.mass) +
                       b(s.invMass) + b(s.invInertia) + b(s.sqrtMass) + b(s.pairMass) + b(s.nbrRow) + b(s.species) + b(s.idOf) + b(s.indexOf) +
-                      b(s.x0) + b(s.wallXi) + b(s.wallMask) + b(s.nbrOffset) + b(s.nbr) + b(s.hist) +
+                      b(s.built) + b(s.wallXi) + b(s.wallMask) + b(s.nbrOffset) + b(s.nbr) + b(s.hist) +
                       b(s.slabBegin) + b(s.cellOf) + b(s.cellStart) + b(s.perm) +
-                      b(s.prevOffset) + b(s.prevNbr) + b(s.prevHist) + b(s.scanPos) + b(s.slabEntries) + b(s.scratchD) +
+                      b(s.prevOffset) + b(s.prevNbr) + b(s.prevHist) + b(s.slabEntries) +
                       b(s.scratchI) + b(s.wallRecord);
   const auto& sp = s.spares;
   total += b(sp.kin) + b(sp.wallXi) + b(sp.mass) + b(sp.invMass) + b(sp.invInertia) + b(sp.sqrtMass) +
-           b(sp.species) + b(sp.idOf) + b(sp.wallMask);
+           b(sp.species) + b(sp.idOf) + b(sp.wallMask) + b(sp.wallRecord);
   for (const auto& v : s.slabNbr) total += b(v);
   for (const auto& v : s.slabCount) total += b(v);
   for (const auto& v : s.slabHist) total += b(v);
