@@ -1,6 +1,7 @@
 // The standard speed case; see benchmark.h.
 #include "engine/benchmark.h"
 
+#include <algorithm>
 #include <chrono>
 #include <sstream>
 #include <stdexcept>
@@ -51,8 +52,22 @@ BenchResult runBenchmark(const BenchSettings& s, const std::vector<std::uint8_t>
   Health h = sim.step(s.warmupSteps);
   if (!h.ok()) throw std::runtime_error("bench warm-up: " + h.message);
   const std::int64_t rebuilds0 = SimulationAccess::rebuildCount(sim);
+  const double rebuildSeconds0 = SimulationAccess::rebuildSeconds(sim);
+  const double n = static_cast<double>(sim.particleCount());
+  std::vector<double> pieceRates;
   const auto t0 = std::chrono::steady_clock::now();
-  h = sim.step(s.timedSteps);
+  if (s.pieceSteps > 0) {
+    for (std::int64_t done = 0; done < s.timedSteps && h.ok();) {
+      const std::int64_t k = std::min(s.pieceSteps, s.timedSteps - done);
+      const auto a = std::chrono::steady_clock::now();
+      h = sim.step(k);
+      pieceRates.push_back(n * static_cast<double>(k) /
+                           std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+      done += k;
+    }
+  } else {
+    h = sim.step(s.timedSteps);
+  }
   const auto t1 = std::chrono::steady_clock::now();
   if (!h.ok()) throw std::runtime_error("bench: " + h.message);
   BenchResult r;
@@ -63,6 +78,12 @@ BenchResult runBenchmark(const BenchSettings& s, const std::vector<std::uint8_t>
   r.particleSteps_per_s = static_cast<double>(r.particles) * static_cast<double>(r.steps) / r.wall_s;
   r.bytesPerParticle = static_cast<double>(sim.memoryBytes()) / static_cast<double>(r.particles);
   r.rebuilds = SimulationAccess::rebuildCount(sim) - rebuilds0;
+  r.rebuild_s = SimulationAccess::rebuildSeconds(sim) - rebuildSeconds0;
+  if (!pieceRates.empty()) {
+    std::sort(pieceRates.begin(), pieceRates.end());
+    r.pieceMedian_per_s = pieceRates[pieceRates.size() / 2];
+    r.pieceFastTenth_per_s = pieceRates[pieceRates.size() * 9 / 10];
+  }
   r.neighboursPerParticle = static_cast<double>(SimulationAccess::neighbourEntries(sim)) /
                             static_cast<double>(r.particles);
   if (progress) {

@@ -25,6 +25,9 @@ struct BenchSettings {
   double maxSettleTime_s = 1.0;    // per settling phase of fillDrum
   std::int64_t warmupSteps = 200;  // after the rotation starts, untimed
   std::int64_t timedSteps = 2000;
+  // > 0: time the steps in pieces of this many and report the median and the fastest tenth of
+  // the pieces' rates as well (a shared machine's slow spells show as slow pieces).
+  std::int64_t pieceSteps = 0;
 };
 
 struct BenchResult {
@@ -36,6 +39,9 @@ struct BenchResult {
   std::int64_t steps = 0;           // timed steps
   std::int64_t rebuilds = 0;        // neighbour rebuilds during the timed steps
   double neighboursPerParticle = 0; // half-list entries / particles at the end
+  double rebuild_s = 0;             // wall time spent in the rebuilds of the timed steps
+  double pieceMedian_per_s = 0;     // with pieceSteps: median piece rate, particle-steps/s
+  double pieceFastTenth_per_s = 0;  // with pieceSteps: rate of the 90th-percentile fast piece
 };
 
 SimParams benchParams(const BenchSettings& s, int threads);

@@ -365,6 +365,7 @@ struct Simulation::Impl {
   // finding their springs again at the next rebuild (listValid is false meanwhile).
   bool historyKept = false;
   std::int64_t rebuilds = 0;
+  double rebuildSeconds = 0;  // wall time in rebuild(), for the benchmark
 
   // Scratch reused across rebuilds (no allocation in the steady state).
   std::vector<std::int32_t> cellOf, cellStart, perm;
@@ -455,6 +456,7 @@ struct Simulation::Impl {
       prevN = static_cast<std::int32_t>(prevOffset.size()) - 1;
     }
     ++rebuilds;
+    const double startTime = omp_get_wtime();
 
     // Grid over the drum's bounding box: cells at least one cutoff wide in x and y (an x slab
     // of cells is the unit of the thread colouring) and half a cutoff in z, where the drum is
@@ -566,6 +568,7 @@ struct Simulation::Impl {
     listValid = true;
     historyKept = false;
     computePairMass();
+    rebuildSeconds += omp_get_wtime() - startTime;
   }
 
   // The pair's mass term, once per rebuild instead of a division and a root per contact and step.
@@ -1469,5 +1472,7 @@ Eigen::Vector3d SimulationAccess::wallSpring(const Simulation& sim, std::int64_t
 std::size_t SimulationAccess::neighbourEntries(const Simulation& sim) { return sim.impl_->nbr.size(); }
 
 std::int64_t SimulationAccess::rebuildCount(const Simulation& sim) { return sim.impl_->rebuilds; }
+
+double SimulationAccess::rebuildSeconds(const Simulation& sim) { return sim.impl_->rebuildSeconds; }
 
 }  // namespace drumseg

@@ -34,8 +34,9 @@ class SimulationAccess {
   static Eigen::Vector3d wallSpring(const Simulation& sim, std::int64_t id, Wall wall);
   // Entries of the half neighbour list (pairs within r_i + r_j + skin).
   static std::size_t neighbourEntries(const Simulation& sim);
-  // Number of neighbour-list rebuilds so far.
+  // Number of neighbour-list rebuilds so far, and the wall time they took (s).
   static std::int64_t rebuildCount(const Simulation& sim);
+  static double rebuildSeconds(const Simulation& sim);
 };
 
 }  // namespace drumseg

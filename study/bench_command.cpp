@@ -70,6 +70,7 @@ int benchCommand(const std::vector<std::string>& args) {
     };
     if (args[i] == "--steps") s.timedSteps = std::stoll(value());
     else if (args[i] == "--warmup") s.warmupSteps = std::stoll(value());
+    else if (args[i] == "--piece") s.pieceSteps = std::stoll(value());
     else if (args[i] == "--cache") cache = value();
     else if (args[i] == "--threads") {
       threads.clear();
@@ -77,7 +78,7 @@ int benchCommand(const std::vector<std::string>& args) {
       for (std::string t; std::getline(list, t, ',');) threads.push_back(std::stoi(t));
     } else {
       throw std::invalid_argument("unknown option " + args[i] +
-                                  " (bench [--steps N] [--warmup N] [--cache FILE] "
+                                  " (bench [--steps N] [--warmup N] [--piece N] [--cache FILE] "
                                   "[--threads 1,2])");
     }
   }
@@ -87,14 +88,19 @@ int benchCommand(const std::vector<std::string>& args) {
   for (int t : threads) {
     const BenchResult r = runBenchmark(s, bed, t);
     if (first == 0) first = r.particleSteps_per_s;
-    char line[320];
-    std::snprintf(line, sizeof line,
-                  "RESULT threads=%d particles=%zu psps=%.4g steps=%lld wall_s=%.3f "
-                  "rebuilds=%lld neighbours_per_particle=%.2f bytes_per_particle=%.0f "
-                  "speedup=%.2f",
-                  r.threads, r.particles, r.particleSteps_per_s,
-                  static_cast<long long>(r.steps), r.wall_s, static_cast<long long>(r.rebuilds),
-                  r.neighboursPerParticle, r.bytesPerParticle, r.particleSteps_per_s / first);
+    char line[480];
+    int at = std::snprintf(line, sizeof line,
+                           "RESULT threads=%d particles=%zu psps=%.4g steps=%lld wall_s=%.3f "
+                           "rebuilds=%lld rebuild_ms=%.2f neighbours_per_particle=%.2f "
+                           "bytes_per_particle=%.0f speedup=%.2f",
+                           r.threads, r.particles, r.particleSteps_per_s,
+                           static_cast<long long>(r.steps), r.wall_s,
+                           static_cast<long long>(r.rebuilds),
+                           r.rebuilds ? 1e3 * r.rebuild_s / static_cast<double>(r.rebuilds) : 0.0,
+                           r.neighboursPerParticle, r.bytesPerParticle, r.particleSteps_per_s / first);
+    if (s.pieceSteps > 0)
+      std::snprintf(line + at, sizeof line - at, " piece=%lld piece_median_psps=%.4g piece_fast10_psps=%.4g",
+                    static_cast<long long>(s.pieceSteps), r.pieceMedian_per_s, r.pieceFastTenth_per_s);
     std::cout << line << "\n" << std::flush;
   }
   return 0;

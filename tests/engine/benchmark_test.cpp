@@ -25,6 +25,16 @@ TEST(Benchmark, SmallDrumRunsAndReportsNumbers) {
   EXPECT_GT(r.neighboursPerParticle, 2.0);
   EXPECT_GT(r.bytesPerParticle, 100.0);
   EXPECT_LT(r.bytesPerParticle, 6000.0);
+  EXPECT_GE(r.rebuild_s, 0.0);
+  EXPECT_LT(r.rebuild_s, r.wall_s);
+  EXPECT_EQ(r.pieceMedian_per_s, 0.0);  // no pieces asked for
+
+  // In pieces: 50 steps as 5 x 10, the pieces' median and fastest tenth reported.
+  s.pieceSteps = 10;
+  const BenchResult p = runBenchmark(s, bed, 1);
+  EXPECT_EQ(p.steps, 50);
+  EXPECT_GT(p.pieceMedian_per_s, 0.0);
+  EXPECT_GE(p.pieceFastTenth_per_s, p.pieceMedian_per_s);
 }
 
 // The standard case: settles (or reads build dir's bench_bed.bin), then 1 thread and all.
