@@ -449,6 +449,8 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
     panel.x.title = "revolutions";
     panel.y.title = "weighted Lacey index M";
     panel.y.min = 0;
+    // The index rises from the mixed bed: the lower right of the panel stays clear.
+    panel.legendCorner = render::ChartPanel::LegendCorner::BottomRight;
     render::Series bulk("bulk (all beads)", e.a.revolutions, e.a.weightedBulk);
     bulk.colour = paletteColour(0);
     render::Series surf("surface (front layer)", e.a.revolutions, e.a.weightedSurface);
