@@ -13,16 +13,18 @@
 //   rebuild if any particle moved more than skin/2 since the last build;
 //   F = m g + walls + pairs (history updated with the half-step velocities, as LAMMPS does);
 //   v += F/m dt/2, w += T/I dt/2; health check.
-// Inside one step(n) call the last line is done in the next step's first pass.
+// Inside one step(n) call the last line is done together with the next step's first line,
+// slab by slab, as soon as a slab's forces are complete (see sweep()).
 //
 // Threads without write conflicts: the half list only reaches from a cell's x slab into the
-// same or the next slab, so the pair loop runs over slabs in two colours (even slabs write
-// slabs s and s+1, then odd slabs): no two slabs of a colour touch the same particle, and every
-// particle's force is summed in an order fixed by the slab structure alone. The result is
-// bitwise the same for any thread count.
+// same or the next slab, so pair(s), the pairs of slab s, writes slabs s and s+1 only. Every
+// particle's force is summed in the order of a loop over slabs in two colours (even slabs,
+// then odd slabs), an order fixed by the slab structure alone, whichever thread does which
+// slab. The result is bitwise the same for any thread count.
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -30,6 +32,7 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "engine/contact_law.h"
 #include "engine/simulation.h"
@@ -49,8 +52,10 @@ std::string fmt(double v) {
   return s.str();
 }
 
-// Worst problem found in a step: the kind with the highest rank, then the lowest id.
+// First problem found: the earliest step, then the kind with the highest rank, then the lowest
+// id.
 struct HealthFlag {
+  std::int64_t step = 0;
   int rank = 0;  // 0 ok, 1 overlap, 2 escaped, 3 non-finite
   std::int64_t id = std::numeric_limits<std::int64_t>::max();
   std::int64_t otherId = -1;  // particle id, or -1-wall for a wall
@@ -199,6 +204,31 @@ for (int c = 0; c < m; ++c) {
 
 DRUMSEG_CONTACT_CLONES void contactLawFixed(const ContactLawArgs& a, int m) { contactLawBody<false>(a, m); }
 DRUMSEG_CONTACT_CLONES void contactLawPerPair(const ContactLawArgs& a, int m) { contactLawBody<true>(a, m); }
+
+// A sweep's signal between threads, one cache line each.
+struct alignas(64) EpochFlag {
+  std::atomic<std::int64_t> epoch{0};
+};
+
+// One segment of a sweep (Simulation::Impl::sweep), reset before each.
+struct SweepSegment {
+  std::atomic<int> claims{0};                  // even slabs claimed, both ends together
+  std::atomic<int> arrived{0};                 // roles that ran out of work
+  alignas(64) std::atomic<int> pairsDone[2]{};  // per role (up, down): even pairs done
+  EpochFlag bottomDone;                        // this sweep's pair(bottom) is done
+};
+
+// Spins until done() holds: the waits of a sweep are a few microseconds, unless the other
+// thread's core was taken away (more threads than cores), when the core is handed on.
+template <class Done>
+inline void spinUntil(Done done) {
+  for (int spins = 0; !done(); ++spins) {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+    if (spins > 4096) std::this_thread::yield();
+  }
+}
 
 constexpr int kPrefetchAhead = 16;  // list entries
 // Particles per piece of work in the per-particle passes: handed out dynamically, so a thread
@@ -356,11 +386,13 @@ struct Simulation::Impl {
   std::vector<std::int32_t> nbrRow;     // per entry: i (derived, not in checkpoints)
   std::vector<double> pairMass;         // per entry: sqrt(mEff) (fixed k) or mEff (per pair)
   std::vector<std::int32_t> slabBegin;  // particle index range of each x slab
+  std::vector<int> sweepBegin;          // slab segments of a sweep (derived)
+  std::vector<SweepSegment> segments;
+  std::int64_t sweepEpoch = 0;
   int maxRowEntries = 0;                // most list entries of one particle
   std::vector<PairBuffers> pairBuffers; // per thread
   bool listValid = false;
   bool forcesValid = false;
-  bool kickPending = false;  // the last step's second half kick is still to do (inside step())
   // addParticle appends particles, so the list of the particles before it stays valid for
   // finding their springs again at the next rebuild (listValid is false meanwhile).
   bool historyKept = false;
@@ -395,6 +427,7 @@ struct Simulation::Impl {
   double angle_rad = 0;
 
   HealthFlag flag;
+  std::int64_t flagStepPair = 0, flagStepBody = 0;  // the step a problem found now belongs to
 
   explicit Impl(const SimParams& p) : params(p) {
     params.validate();
@@ -434,12 +467,12 @@ struct Simulation::Impl {
       for (int d = 0; d < width; ++d) kin[kStride * i + offset + d] = in[width * i + d];
   }
 
-  void record(int rank, std::int64_t id, std::int64_t other, double value, double limit) {
+  void record(int rank, std::int64_t step, std::int64_t id, std::int64_t other, double value, double limit) {
 #pragma omp critical(drumseg_health)
     {
-      if (rank > flag.rank || (rank == flag.rank && id < flag.id)) {
-        flag = HealthFlag{rank, id, other, value, limit};
-      }
+      const bool first = flag.rank == 0 || step < flag.step ||
+                         (step == flag.step && (rank > flag.rank || (rank == flag.rank && id < flag.id)));
+      if (first) flag = HealthFlag{step, rank, id, other, value, limit};
     }
   }
 
@@ -567,12 +600,13 @@ struct Simulation::Impl {
     }
     listValid = true;
     historyKept = false;
-    computePairMass();
+    deriveFromList();
     rebuildSeconds += omp_get_wtime() - startTime;
   }
 
-  // The pair's mass term, once per rebuild instead of a division and a root per contact and step.
-  void computePairMass() {
+  // What the list implies: the pair mass terms (once per rebuild instead of a division and a
+  // root per contact and step), the row of each entry and the threads' slab ranges.
+  void deriveFromList() {
     const std::int64_t np = static_cast<std::int64_t>(n());
     pairMass.resize(nbr.size());
     nbrRow.resize(nbr.size());
@@ -587,6 +621,7 @@ struct Simulation::Impl {
         const double mEff = mi * mj / (mi + mj);
         pairMass[k] = pp ? mEff : std::sqrt(mEff);
       }
+    computeSweepRanges();
   }
 
   // The half list of slab s. A forward cell is scanned only if its box comes nearer to i than
@@ -755,7 +790,7 @@ struct Simulation::Impl {
     }
     const double rho2 = x * x + y * y;
     if (rho2 > R * R || std::abs(z) > halfL) {
-      record(2, idOf[i], -1, std::sqrt(rho2), std::abs(z));
+      record(2, flagStepBody, idOf[i], -1, std::sqrt(rho2), std::abs(z));
     }
     std::uint8_t mask = wallMask[i];
     const double limit = params.integration.maxOverlapFraction * r;
@@ -794,7 +829,7 @@ struct Simulation::Impl {
         nz = w == 1 ? 1.0 : -1.0;
         mu = params.material.muFaceplate;
       }
-      if (delta > limit) record(1, idOf[i], -1 - w, delta / r, params.integration.maxOverlapFraction);
+      if (delta > limit) record(1, flagStepBody, idOf[i], -1 - w, delta / r, params.integration.maxOverlapFraction);
       // Contact point c in the middle of the overlap; lever from the centre L = -l n.
       const double l = r - 0.5 * delta;
       const double cx = x - l * nx, cy = y - l * ny;
@@ -906,7 +941,7 @@ struct Simulation::Impl {
         for (int c = 0; c < m; ++c)
           if (deltaA[c] > overlapFraction * minRA[c]) {
             const std::int32_t p = slotI[c], j = slotJ[c];
-            record(1, std::min(idOf[p], idOf[j]), std::max(idOf[p], idOf[j]), deltaA[c] / minRA[c],
+            record(1, flagStepPair, std::min(idOf[p], idOf[j]), std::max(idOf[p], idOf[j]), deltaA[c] / minRA[c],
                    overlapFraction);
           }
       }
@@ -952,44 +987,22 @@ struct Simulation::Impl {
 
   // ---------------------------------------------------------------- integrator
 
-  // One velocity-Verlet step. The first half kick, the drift and the walls and gravity of the
-  // new positions are one pass over the particles (each particle's own data only); then the
-  // list is rebuilt if needed (it re-sorts those forces with the particles) and the pairs. The
-  // second half kick is left pending: the next step does it in its first pass (the two half
-  // kicks of one force, v = (v + a F) + a F, the same operations as two passes), and
-  // finishPending() does it after the last step, so the state between step() calls is whole.
-  // With kick2, the pass first ends the previous step, with its health check; a non-finite
-  // state found there stops the step before anything else (the state is then not whole).
+  // Velocity Verlet, one pass per particle and step. The first half kick, the drift and the
+  // walls and gravity of the new positions are one piece of per-particle work (advance); the
+  // second half kick of a step is done with the next step's advance (the two half kicks of one
+  // force, v = (v + a F) + a F, are the same operations as two passes).
   template <bool PerPair, bool Record>
-  void stepT(bool kick2) {
-    const std::int64_t np = static_cast<std::int64_t>(n());
-    const double dt = params.integration.dt_s, half = 0.5 * dt;
-    const double R = params.drum.radius_m, halfL = 0.5 * params.drum.length_m;
-    if (Record) wallRecord.resize(9 * n(), 0.0);
-    double maxDisp2 = 0.0;
-#pragma omp parallel for schedule(dynamic, kParticleChunk) reduction(max : maxDisp2) num_threads(threads)
-    for (std::int64_t i = 0; i < np; ++i) {
-      const double a = half * invMass[i], b = half * invInertia[i];
-      if (kick2) secondHalfKick(i, a, b);
-      double disp2 = 0.0;
-      for (int d = 0; d < 3; ++d) {
-        kin[kStride * i + kVel + d] += a * kin[kStride * i + kFrc + d];
-        kin[kStride * i + kOmg + d] += b * kin[kStride * i + kTrq + d];
-        kin[kStride * i + d] += dt * kin[kStride * i + kVel + d];
-        const double u = kin[kStride * i + d] - built[4 * i + d];
-        disp2 += u * u;
-      }
-      maxDisp2 = std::max(maxDisp2, disp2);
-      bodyForce<PerPair, true, Record>(i, R, halfL);
+  inline double advance(std::int64_t i, double a, double b, double dt, double R, double halfL) {
+    double disp2 = 0.0;
+    for (int d = 0; d < 3; ++d) {
+      kin[kStride * i + kVel + d] += a * kin[kStride * i + kFrc + d];
+      kin[kStride * i + kOmg + d] += b * kin[kStride * i + kTrq + d];
+      kin[kStride * i + d] += dt * kin[kStride * i + kVel + d];
+      const double u = kin[kStride * i + d] - built[4 * i + d];
+      disp2 += u * u;
     }
-    if (flag.rank == 3) return;
-    ++stepCount;
-    time_s = static_cast<double>(stepCount) * dt;
-    angle_rad += omegaDrum_radps * dt;
-    const double halfSkin = 0.5 * params.integration.skin_m;
-    if (!listValid || maxDisp2 > halfSkin * halfSkin) rebuild();
-    pairForces<PerPair, true>();
-    kickPending = true;
+    bodyForce<PerPair, true, Record>(i, R, halfL);
+    return disp2;
   }
 
   // v += F/m dt/2, w += T/I dt/2 with the forces at the end of the step; health check.
@@ -1000,24 +1013,198 @@ struct Simulation::Impl {
       kin[kStride * i + kOmg + d] += b * kin[kStride * i + kTrq + d];
       sum += kin[kStride * i + kVel + d] + kin[kStride * i + kOmg + d] + kin[kStride * i + d];
     }
-    if (!std::isfinite(sum)) [[unlikely]] record(3, idOf[i], -1, sum, 0.0);
+    if (!std::isfinite(sum)) [[unlikely]] record(3, flagStepPair, idOf[i], -1, sum, 0.0);
   }
 
-  void finishPending() {
-    if (!kickPending) return;
+  // The first advance of a step() call, over all particles; returns the largest squared
+  // displacement since the last rebuild.
+  template <bool PerPair, bool Record>
+  double advanceAll() {
     const std::int64_t np = static_cast<std::int64_t>(n());
-    const double half = 0.5 * params.integration.dt_s;
-#pragma omp parallel for schedule(dynamic, kParticleChunk) num_threads(threads)
-    for (std::int64_t i = 0; i < np; ++i) secondHalfKick(i, half * invMass[i], half * invInertia[i]);
-    kickPending = false;
+    const double dt = params.integration.dt_s, half = 0.5 * dt;
+    const double R = params.drum.radius_m, halfL = 0.5 * params.drum.length_m;
+    double maxDisp2 = 0.0;
+#pragma omp parallel for schedule(dynamic, kParticleChunk) reduction(max : maxDisp2) num_threads(threads)
+    for (std::int64_t i = 0; i < np; ++i)
+      maxDisp2 = std::max(maxDisp2, advance<PerPair, Record>(i, half * invMass[i], half * invInertia[i], dt, R, halfL));
+    return maxDisp2;
   }
 
-  void stepOnce() {
-    if (!forcesValid) computeInitialForces();  // history untouched
-    const bool pp = perPairStiffness, k2 = kickPending;
-    kickPending = false;
-    if (recordWall) pp ? stepT<true, true>(k2) : stepT<false, true>(k2);
-    else pp ? stepT<true, false>(k2) : stepT<false, false>(k2);
+  // Slab t's particles once their forces are complete: the second half kick, and with `next`
+  // the next step's advance. Returns the largest squared displacement.
+  template <bool PerPair, bool Record>
+  double finishSlab(int t, bool next) {
+    const double dt = params.integration.dt_s, half = 0.5 * dt;
+    const double R = params.drum.radius_m, halfL = 0.5 * params.drum.length_m;
+    double maxDisp2 = 0.0;
+    for (std::int64_t i = slabBegin[t]; i < slabBegin[t + 1]; ++i) {
+      const double a = half * invMass[i], b = half * invInertia[i];
+      secondHalfKick(i, a, b);
+      if (next) maxDisp2 = std::max(maxDisp2, advance<PerPair, Record>(i, a, b, dt, R, halfL));
+    }
+    return maxDisp2;
+  }
+
+  // The pair forces of one step as a sweep over the x slabs, each slab finished (finishSlab) as
+  // soon as its forces are complete and no pair of the step reads its positions any more:
+  // slab t is read and written by pair(t - 1) and pair(t) only. The sums keep the order of the
+  // two-colour loop (pairForces): an even slab's own pairs before those of the slab below, an
+  // odd slab's below first; so the bits are those of pairForces for any thread count. A slab is
+  // loaded from memory once per step and used by its two pair calls and its finish while it is
+  // still in the core's cache; the colour loop and a separate particle pass stream every slab
+  // three times (on two threads the step is bound by the shared cache's bandwidth).
+  //
+  // The slabs form segments (sweepBegin: even boundaries, about equal work), two threads each:
+  // one claims even slabs upwards from the bottom (pair(e), then the odd pair(e - 1) between
+  // its claims and the finishes below), the other downwards from the top; they meet wherever
+  // the work runs out, so a thread whose core is slowed does less of the step. The last one to
+  // run out does the odd slab where they met. Between segments: the top odd pair(b - 1) of a
+  // segment waits until the next segment has done its first pair(b), and then finishes b.
+  template <bool PerPair, bool Record>
+  double sweep(bool next) {
+    if (static_cast<int>(pairBuffers.size()) < threads) pairBuffers.resize(threads);
+    for (auto& b : pairBuffers) b.ensure(maxRowEntries);
+    const int nSeg = static_cast<int>(sweepBegin.size()) - 1;
+    if (static_cast<int>(segments.size()) < nSeg) segments = std::vector<SweepSegment>(nSeg);
+    for (int k = 0; k < nSeg; ++k) {
+      segments[k].claims.store(0, std::memory_order_relaxed);
+      segments[k].arrived.store(0, std::memory_order_relaxed);
+      segments[k].pairsDone[0].store(0, std::memory_order_relaxed);
+      segments[k].pairsDone[1].store(0, std::memory_order_relaxed);
+    }
+    const std::int64_t epoch = ++sweepEpoch;
+    const int roles = std::min(threads, 2 * nSeg);
+    double maxDisp2 = 0.0;
+#pragma omp parallel num_threads(threads) reduction(max : maxDisp2)
+    {
+      const int tid = omp_get_thread_num(), nt = omp_get_num_threads();
+      PairBuffers& buffers = pairBuffers[tid];
+      if (nt >= roles) {
+        // Role 2k: upwards in segment k, 2k + 1: downwards (the last segment of an odd thread
+        // count has the upward role only).
+        if (tid < roles) maxDisp2 = sweepRole<PerPair, Record>(tid / 2, tid % 2 == 1, roles, epoch, next, buffers);
+      } else if (tid == 0) {  // a smaller team than asked for: every role in turn, top down
+        for (int r = roles - 1; r >= 0; --r)
+          maxDisp2 = std::max(maxDisp2, sweepRole<PerPair, Record>(r / 2, r % 2 == 1, roles, epoch, next, buffers));
+      }
+    }
+    return maxDisp2;
+  }
+
+  template <bool PerPair, bool Record>
+  double sweepRole(int k, bool down, int roles, std::int64_t epoch, bool next, PairBuffers& buffers) {
+    SweepSegment& seg = segments[k];
+    const int a = sweepBegin[k], b = sweepBegin[k + 1], N = gridNx;
+    const int evens = (b - a + 1) / 2, topEven = a + 2 * (evens - 1);
+    const int rolesHere = std::min(2, roles - 2 * k);  // 1: this role does both ends
+    double maxDisp2 = 0.0;
+    auto pair = [&](int t) {
+      pairSlab<PerPair, true>(t, buffers);
+      if (t == a) seg.bottomDone.epoch.store(epoch, std::memory_order_release);
+    };
+    auto finish = [&](int t) { maxDisp2 = std::max(maxDisp2, finishSlab<PerPair, Record>(t, next)); };
+    // The odd slab o below the next segment's bottom b: its pair needs that segment's pair(b).
+    auto pairOdd = [&](int o) {
+      if (o + 1 == b && b < N) {
+        const EpochFlag& f = segments[k + 1].bottomDone;
+        spinUntil([&] { return f.epoch.load(std::memory_order_acquire) == epoch; });
+      }
+      pair(o);
+    };
+    int mine = 0;
+    while (seg.claims.fetch_add(1, std::memory_order_relaxed) < evens) {
+      const int e = down ? topEven - 2 * mine : a + 2 * mine;
+      ++mine;
+      pair(e);
+      seg.pairsDone[down].store(mine, std::memory_order_release);
+      if (e == 0) finish(0);
+      if (!down && e - 1 >= a) {  // below e everything is now done
+        pair(e - 1);
+        finish(e - 1);
+        finish(e);
+      } else if (down && e + 1 < b) {  // above e everything is now done
+        pairOdd(e + 1);
+        finish(e + 1);
+        if (e + 2 < N) finish(e + 2);
+      }
+    }
+    if (seg.arrived.fetch_add(1, std::memory_order_acq_rel) == 0) {
+      // First out: the odd slab o between the two ends' claims, and the slab above it, as soon
+      // as the other end's last even pair (next to o) is done; the other end meanwhile does
+      // the rest of its last claim, which touches neither.
+      const int theirs = evens - mine;
+      if (rolesHere == 2) {
+        spinUntil([&] { return seg.pairsDone[!down].load(std::memory_order_acquire) == theirs; });
+      }
+      const int o = down ? topEven - 2 * mine + 1 : a + 2 * mine - 1;
+      if (o >= a && o < b) {
+        pairOdd(o);
+        finish(o);
+        if (o + 1 < N) finish(o + 1);
+      }
+    }
+    return maxDisp2;
+  }
+
+  // Slab segments of about equal work (list entries plus particles), one per two threads;
+  // boundaries even, every segment but the last at least two slabs.
+  void computeSweepRanges() {
+    const int N = gridNx;
+    const int want = std::max(1, std::min((threads + 1) / 2, N / 2));
+    std::vector<double> prefix(N + 1, 0.0);
+    for (int t = 0; t < N; ++t)
+      prefix[t + 1] = prefix[t] + (nbrOffset[slabBegin[t + 1]] - nbrOffset[slabBegin[t]]) +
+                      (slabBegin[t + 1] - slabBegin[t]);
+    sweepBegin.assign(1, 0);
+    for (int r = 1; r < want; ++r) {
+      const int lo = sweepBegin.back() + 2, hi = (N - 2 * (want - r) + 1) & ~1;
+      if (lo > hi) break;
+      const double target = prefix[N] * r / want;
+      int best = lo;
+      for (int t = lo; t <= hi; t += 2)
+        if (std::abs(prefix[t] - target) < std::abs(prefix[best] - target)) best = t;
+      sweepBegin.push_back(best);
+    }
+    sweepBegin.push_back(N);
+  }
+
+  void advanceClock() {
+    ++stepCount;
+    time_s = static_cast<double>(stepCount) * params.integration.dt_s;
+    angle_rad += omegaDrum_radps * params.integration.dt_s;
+  }
+
+  // nSteps steps: an advance of all particles, then one sweep per step, each (but the last)
+  // with the next step's advance. Stops after a step in which a problem was found (the state
+  // is then not whole: some slabs may have advanced into the next step).
+  template <bool PerPair, bool Record>
+  void runStepsT(std::int64_t nSteps) {
+    if (Record) wallRecord.resize(9 * n(), 0.0);
+    const double halfSkin = 0.5 * params.integration.skin_m;
+    flagStepBody = stepCount + 1;
+    double maxDisp2 = advanceAll<PerPair, Record>();
+    advanceClock();
+    for (std::int64_t q = 1;; ++q) {
+      if (!listValid || maxDisp2 > halfSkin * halfSkin) rebuild();
+      const bool next = q < nSteps;
+      flagStepPair = stepCount;
+      flagStepBody = stepCount + 1;
+      maxDisp2 = sweep<PerPair, Record>(next);
+      if (flag.rank != 0 && flag.step <= stepCount) return;
+      if (!next) return;
+      advanceClock();
+    }
+  }
+
+  void runSteps(std::int64_t nSteps) {
+    if (nSteps <= 0) return;
+    if (!forcesValid) {  // history untouched; its problems count for the first step
+      flagStepPair = flagStepBody = stepCount + 1;
+      computeInitialForces();
+    }
+    const bool pp = perPairStiffness;
+    if (recordWall) pp ? runStepsT<true, true>(nSteps) : runStepsT<false, true>(nSteps);
+    else pp ? runStepsT<true, false>(nSteps) : runStepsT<false, false>(nSteps);
   }
 
   Health healthFromFlag() const {
@@ -1241,14 +1428,7 @@ double Simulation::drumAngle_rad() const { return impl_->angle_rad; }
 Health Simulation::step(std::int64_t nSteps) {
   Impl& s = *impl_;
   s.flag = HealthFlag{};
-  for (std::int64_t k = 0; k < nSteps; ++k) {
-    s.stepOnce();
-    if (s.flag.rank != 0) {
-      s.finishPending();
-      return s.healthFromFlag();
-    }
-  }
-  s.finishPending();
+  s.runSteps(nSteps);
   if (s.flag.rank != 0) return s.healthFromFlag();
   Health h;
   h.step = s.stepCount;
@@ -1405,7 +1585,7 @@ void Simulation::restore(const std::vector<std::uint8_t>& bytes) {
         if (t.wallXi[9 * i + 3 * w + d] != 0.0) t.wallMask[i] |= static_cast<std::uint8_t>(1u << w);
   t.sqrtMass.resize(np);
   for (std::size_t i = 0; i < np; ++i) t.sqrtMass[i] = std::sqrt(t.mass[i]);
-  if (t.listValid) t.computePairMass();
+  if (t.listValid) t.deriveFromList();
   t.indexOf.assign(np, 0);
   for (std::size_t i = 0; i < np; ++i) t.indexOf.at(t.idOf[i]) = static_cast<std::int32_t>(i);
   if (t.recordWall) t.wallRecord.assign(9 * np, 0.0);

@@ -1,6 +1,7 @@
 // Same input -> same bits; restart from checkpoint() continues bit for bit; 1 vs 2 threads.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "engine/simulation.h"
@@ -55,6 +56,26 @@ TEST(Determinism, SameInputSameBitsAndThreadCountDoesNotChangeThem) {
   EXPECT_TRUE(sameBits(stateOf(a), stateOf(b)));
   // The slab colouring sums every force in an order that does not depend on the threads.
   EXPECT_TRUE(sameBits(stateOf(a), stateOf(c)));
+}
+
+// The sweep's layouts: 3 threads (a segment with one thread), 4 (two segments that wait on
+// each other), 5 (three); and step() calls of any length (the first and last step of a call
+// are done apart from the sweep).
+TEST(Determinism, AnySweepLayoutAndCallLengthGiveTheSameBits) {
+  Simulation ref = scene(1);
+  ASSERT_TRUE(ref.step(1200).ok());
+  for (int threads : {3, 4, 5}) {
+    Simulation s = scene(threads);
+    ASSERT_TRUE(s.step(1200).ok());
+    EXPECT_TRUE(sameBits(stateOf(ref), stateOf(s))) << threads << " threads";
+  }
+  Simulation pieces = scene(2);
+  for (int done = 0; done < 1200;) {
+    const int n = std::min(1200 - done, 1 + done % 97);
+    ASSERT_TRUE(pieces.step(n).ok());
+    done += n;
+  }
+  EXPECT_TRUE(sameBits(stateOf(ref), stateOf(pieces)));
 }
 
 TEST(Determinism, RestoreRefusesOtherPhysicsOrGarbage) {
