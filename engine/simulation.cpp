@@ -495,7 +495,9 @@ struct Simulation::Impl {
     // of cells is the unit of the thread colouring) and half a cutoff in z, where the drum is
     // thin and a z column of cells is one contiguous index range.
     double rMax = 0;
-    for (std::size_t i = 0; i < np; ++i) rMax = std::max(rMax, kin[kStride * i + 3]);
+    const std::int64_t npi = static_cast<std::int64_t>(np);
+#pragma omp parallel for schedule(static) reduction(max : rMax) num_threads(threads)
+    for (std::int64_t i = 0; i < npi; ++i) rMax = std::max(rMax, kin[kStride * i + 3]);
     const double cutoff = 2.0 * rMax + params.integration.skin_m;
     const double R = params.drum.radius_m, L = params.drum.length_m;
     gridNx = std::max(1, static_cast<int>(2.0 * R / cutoff));
@@ -509,7 +511,6 @@ struct Simulation::Impl {
     // Stable counting sort by cell: spatial order for locality, and slabs for the colouring.
     cellOf.resize(np);
     cellStart.assign(nCells + 1, 0);
-    const std::int64_t npi = static_cast<std::int64_t>(np);
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (std::int64_t i = 0; i < npi; ++i) {
       const int ix = std::clamp(static_cast<int>((kin[kStride * i] + R) / cellX), 0, gridNx - 1);
