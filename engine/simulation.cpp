@@ -22,6 +22,9 @@
 // then odd slabs), an order fixed by the slab structure alone, whichever thread does which
 // slab. The result is bitwise the same for any thread count.
 #include <omp.h>
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include <algorithm>
 #include <atomic>
@@ -238,7 +241,7 @@ constexpr int kParticleChunk = 1024;
 // Pass 1 of the pair loop over the list entries k0..k1-1: the distance test, branch-free. Every
 // entry is written to the next contact slot, which is kept (m advances) when the spheres
 // touch; the other entries are listed in `clear` (their springs are reset). Returns m.
-inline int distancePass(const double* __restrict P, const std::int32_t* __restrict row,
+inline int distancePassScalar(const double* __restrict P, const std::int32_t* __restrict row,
                         const std::int32_t* __restrict nb, std::int32_t k0, std::int32_t k1,
                         std::int32_t* __restrict slotK, std::int32_t* __restrict slotI,
                         std::int32_t* __restrict slotJ, std::int32_t* __restrict clear,
@@ -262,6 +265,60 @@ inline int distancePass(const double* __restrict P, const std::int32_t* __restri
   }
   nClearOut = nClear;
   return m;
+}
+
+#if defined(DRUMSEG_ENGINE_CLONES) && defined(__x86_64__) && defined(__GNUC__)
+#define DRUMSEG_DISTANCE_AVX512 1
+// The same test on 8 entries at a time: gathers of both records, the same arithmetic in the
+// same order (no FMA), and compress-stores of the kept and the cleared entries in list order.
+__attribute__((target("avx512f"))) int distancePassAvx512(
+    const double* __restrict P, const std::int32_t* __restrict row, const std::int32_t* __restrict nb,
+    std::int32_t k0, std::int32_t k1, std::int32_t* __restrict slotK, std::int32_t* __restrict slotI,
+    std::int32_t* __restrict slotJ, std::int32_t* __restrict clear, int& nClearOut) {
+  int m = 0, nClear = 0;
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  // A masked gather with a zero source: the plain one leaves GCC 12 warning about its
+  // undefined source.
+#define DRUMSEG_GATHER(offset, base) _mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xFF, offset, base, 8)
+  std::int32_t k = k0;
+  for (; k + 8 <= k1; k += 8) {
+    for (int q = 0; q < 8; ++q) __builtin_prefetch(P + kStride * nb[std::min(k + kPrefetchAhead + q, k1 - 1)]);
+    const __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + k));
+    const __m256i vj = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(nb + k));
+    const __m256i oi = _mm256_slli_epi32(vi, 4), oj = _mm256_slli_epi32(vj, 4);  // kStride = 16
+    const __m512d dx = _mm512_sub_pd(DRUMSEG_GATHER(oi, P), DRUMSEG_GATHER(oj, P));
+    const __m512d dy = _mm512_sub_pd(DRUMSEG_GATHER(oi, P + 1), DRUMSEG_GATHER(oj, P + 1));
+    const __m512d dz = _mm512_sub_pd(DRUMSEG_GATHER(oi, P + 2), DRUMSEG_GATHER(oj, P + 2));
+    const __m512d rsum = _mm512_add_pd(DRUMSEG_GATHER(oi, P + 3), DRUMSEG_GATHER(oj, P + 3));
+    const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+    const __mmask8 touch = _mm512_cmp_pd_mask(d2, _mm512_mul_pd(rsum, rsum), _CMP_LT_OQ);
+    const __m512i vk = _mm512_castsi256_si512(_mm256_add_epi32(_mm256_set1_epi32(k), lane));
+    _mm512_mask_compressstoreu_epi32(slotK + m, touch, vk);
+    _mm512_mask_compressstoreu_epi32(slotI + m, touch, _mm512_castsi256_si512(vi));
+    _mm512_mask_compressstoreu_epi32(slotJ + m, touch, _mm512_castsi256_si512(vj));
+    _mm512_mask_compressstoreu_epi32(clear + nClear, static_cast<__mmask8>(~touch), vk);
+    const int kept = __builtin_popcount(touch);
+    m += kept;
+    nClear += 8 - kept;
+  }
+  int tailClear = 0;
+  const int tail = distancePassScalar(P, row, nb, k, k1, slotK + m, slotI + m, slotJ + m, clear + nClear, tailClear);
+  nClearOut = nClear + tailClear;
+  return m + tail;
+}
+#undef DRUMSEG_GATHER
+#endif
+
+inline int distancePass(const double* __restrict P, const std::int32_t* __restrict row,
+                        const std::int32_t* __restrict nb, std::int32_t k0, std::int32_t k1,
+                        std::int32_t* __restrict slotK, std::int32_t* __restrict slotI,
+                        std::int32_t* __restrict slotJ, std::int32_t* __restrict clear,
+                        int& nClearOut, bool portable) {
+#ifdef DRUMSEG_DISTANCE_AVX512
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  if (avx512 && !portable) return distancePassAvx512(P, row, nb, k0, k1, slotK, slotI, slotJ, clear, nClearOut);
+#endif
+  return distancePassScalar(P, row, nb, k0, k1, slotK, slotI, slotJ, clear, nClearOut);
 }
 
 inline bool anyOverlap(const double* __restrict delta, const double* __restrict minR,
@@ -420,6 +477,7 @@ struct Simulation::Impl {
 
   // Wall force record (tests).
   bool recordWall = false;
+  bool portableDistance = false;  // tests: the scalar distance pass even where AVX-512 is there
   std::vector<double> wallRecord;  // 3 walls x (normal, tangential, overlap) per particle
 
   std::int64_t stepCount = 0;
@@ -923,7 +981,7 @@ struct Simulation::Impl {
       // Pass 1.
       int nClear = 0;
       const int m = distancePass(kin.data(), nbrRow.data(), nbr.data(), k0, k1, slotK, slotI, slotJ,
-                                 clear, nClear);
+                                 clear, nClear, portableDistance);
       if constexpr (Update) {
         for (int q = 0; q < nClear; ++q) H[3 * clear[q]] = H[3 * clear[q] + 1] = H[3 * clear[q] + 2] = 0.0;
       }
@@ -1649,6 +1707,8 @@ Eigen::Vector3d SimulationAccess::wallSpring(const Simulation& sim, std::int64_t
   const double* r = &s.wallXi[9 * s.indexOf.at(id) + 3 * static_cast<int>(wall)];
   return {r[0], r[1], r[2]};
 }
+
+void SimulationAccess::usePortableDistancePass(Simulation& sim, bool on) { sim.impl_->portableDistance = on; }
 
 std::size_t SimulationAccess::neighbourEntries(const Simulation& sim) { return sim.impl_->nbr.size(); }
 

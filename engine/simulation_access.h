@@ -32,6 +32,9 @@ class SimulationAccess {
   static WallContactForce lastWallForce(const Simulation& sim, std::int64_t id, Wall wall);
   // Tangential spring of a particle-wall contact (m), in the lab frame.
   static Eigen::Vector3d wallSpring(const Simulation& sim, std::int64_t id, Wall wall);
+  // The scalar distance pass of the pair loop even where the AVX-512 one would run (the
+  // portable path's test; both give the same bits).
+  static void usePortableDistancePass(Simulation& sim, bool on);
   // Entries of the half neighbour list (pairs within r_i + r_j + skin).
   static std::size_t neighbourEntries(const Simulation& sim);
   // Number of neighbour-list rebuilds so far, and the wall time they took (s).

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "engine/simulation.h"
+#include "engine/simulation_access.h"
 #include "tests/engine/engine_test_util.h"
 
 namespace drumseg {
@@ -76,6 +77,16 @@ TEST(Determinism, AnySweepLayoutAndCallLengthGiveTheSameBits) {
     done += n;
   }
   EXPECT_TRUE(sameBits(stateOf(ref), stateOf(pieces)));
+}
+
+// The AVX-512 distance pass (where the CPU has it) and the scalar one keep the same contacts.
+TEST(Determinism, VectorAndScalarDistancePassGiveTheSameBits) {
+  Simulation a = scene(2), b = scene(2);
+  SimulationAccess::usePortableDistancePass(b, true);
+  ASSERT_TRUE(a.step(1200).ok());
+  ASSERT_TRUE(b.step(1200).ok());
+  EXPECT_GT(a.kineticEnergy_J(), 0.0);
+  EXPECT_TRUE(sameBits(stateOf(a), stateOf(b)));
 }
 
 TEST(Determinism, RestoreRefusesOtherPhysicsOrGarbage) {
