@@ -313,7 +313,7 @@ inline int distancePass(const double* __restrict P, const std::int32_t* __restri
                         const std::int32_t* __restrict nb, std::int32_t k0, std::int32_t k1,
                         std::int32_t* __restrict slotK, std::int32_t* __restrict slotI,
                         std::int32_t* __restrict slotJ, std::int32_t* __restrict clear,
-                        int& nClearOut, bool portable) {
+                        int& nClearOut, [[maybe_unused]] bool portable) {
 #ifdef DRUMSEG_DISTANCE_AVX512
   static const bool avx512 = __builtin_cpu_supports("avx512f");
   if (avx512 && !portable) return distancePassAvx512(P, row, nb, k0, k1, slotK, slotI, slotJ, clear, nClearOut);
