@@ -234,8 +234,8 @@ inline void spinUntil(Done done) {
 }
 
 constexpr int kPrefetchAhead = 16;  // list entries
-// Particles per piece of work in the per-particle passes: handed out dynamically, so a thread
-// whose core is shared with another process (this VM's cores are) does less of the step.
+// Particles per piece of work in the per-particle pass that starts a step() call: handed out
+// dynamically, so a thread whose core is shared with another process does less of it.
 constexpr int kParticleChunk = 1024;
 
 // Pass 1 of the pair loop over the list entries k0..k1-1: the distance test, branch-free. Every
@@ -1116,8 +1116,8 @@ struct Simulation::Impl {
   // The slabs form segments (sweepBegin: even boundaries, about equal work), two threads each:
   // one claims even slabs upwards from the bottom (pair(e), then the odd pair(e - 1) between
   // its claims and the finishes below), the other downwards from the top; they meet wherever
-  // the work runs out, so a thread whose core is slowed does less of the step. The last one to
-  // run out does the odd slab where they met. Between segments: the top odd pair(b - 1) of a
+  // the work runs out, so a thread whose core is slowed does less of the step. The first one
+  // out does the odd slab where they met. Between segments: the top odd pair(b - 1) of a
   // segment waits until the next segment has done its first pair(b), and then finishes b.
   template <bool PerPair, bool Record>
   double sweep(bool next) {
