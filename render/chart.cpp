@@ -148,8 +148,10 @@ vtkSmartPointer<vtkChartXY> addChart(vtkContextScene* scene, const ChartPanel& p
     auto* legend = chart->GetLegend();
     styleText(legend->GetLabelProperties(), font_px * 9 / 10);
     using LC = ChartPanel::LegendCorner;
-    const bool right = panel.legendCorner == LC::TopRight || panel.legendCorner == LC::BottomRight;
-    const bool top = panel.legendCorner == LC::TopRight || panel.legendCorner == LC::TopLeft;
+    const bool outside = panel.legendCorner == LC::OutsideRight;
+    const bool right = outside || panel.legendCorner == LC::TopRight || panel.legendCorner == LC::BottomRight;
+    const bool top = outside || panel.legendCorner == LC::TopRight || panel.legendCorner == LC::TopLeft;
+    legend->SetInline(!outside);  // not inline: the chart makes room for it beside the axes
     legend->SetHorizontalAlignment(right ? vtkChartLegend::RIGHT : vtkChartLegend::LEFT);
     legend->SetVerticalAlignment(top ? vtkChartLegend::TOP : vtkChartLegend::BOTTOM);
     legend->GetBrush()->SetColor(255, 255, 255, 230);

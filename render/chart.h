@@ -44,8 +44,9 @@ struct ChartPanel {
   Axis x, y;
   std::vector<Series> series;
   bool legend = true;
-  // Legend corner inside the plot: top-right by default.
-  enum class LegendCorner { TopRight, TopLeft, BottomRight, BottomLeft } legendCorner =
+  // Legend corner inside the plot (top-right by default), or beside the plot on the right
+  // (OutsideRight: the plot narrows; for many series over the whole plot).
+  enum class LegendCorner { TopRight, TopLeft, BottomRight, BottomLeft, OutsideRight } legendCorner =
       LegendCorner::TopRight;
 };
 

@@ -511,7 +511,8 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
     panel.x.title = "revolutions";
     panel.y.title = "weighted Lacey index M (bulk)";
     panel.y.min = 0;
-    panel.legendCorner = render::ChartPanel::LegendCorner::BottomRight;  // as indexPanel
+    // A line per speed over the whole plot: the legend beside it hides none.
+    panel.legendCorner = render::ChartPanel::LegendCorner::OutsideRight;
     for (std::size_t k = 0; k < list.size(); ++k) {
       render::Series s(rpmText(list[k]->paperRpm()), list[k]->a.revolutions,
                        list[k]->a.weightedBulk);

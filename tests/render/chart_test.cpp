@@ -70,6 +70,32 @@ TEST_F(ChartTest, LineFollowsKnownCurve) {
   EXPECT_LT(worst, 1.5);
 }
 
+// The legend beside the plot (OutsideRight): a red line along the top of the plot, where an
+// inline top-right legend would sit, shows in every column of the plot area, and the legend's
+// red swatch lies right of it.
+TEST_F(ChartTest, LegendOutsideRightHidesNoData) {
+  OffscreenContext ctx(64, 64);
+  ChartPanel panel;
+  panel.x = {"x (m)", 0.0, 1.0};
+  panel.y = {"y (m)", 0.0, 1.0};
+  Series s{"a line along the top", {0.0, 1.0}, {0.95, 0.95}};
+  s.colour = Rgb{220, 0, 0};
+  panel.series = {s};
+  panel.legendCorner = ChartPanel::LegendCorner::OutsideRight;
+  const auto path = test::outDir() / "chart_legend_outside.png";
+  const PlotArea a = writeChart(ctx, panel, 900, 600, path);
+  const test::Pixels p = test::load(path);
+  ASSERT_GT(a.right_px - a.left_px, 400.0);
+  EXPECT_LT(a.right_px, 900 - 150.0);  // room made for the legend
+  const int row = static_cast<int>(a.bottom_px - 0.95 * (a.bottom_px - a.top_px));
+  for (int col = static_cast<int>(a.left_px + 3); col < a.right_px - 3; ++col)
+    ASSERT_FALSE(std::isnan(meanRow(p, col, row - 4, row + 4, isRed))) << "line hidden in column " << col;
+  int swatch = 0;
+  for (int y = 0; y < p.height; ++y)
+    for (int x = static_cast<int>(a.right_px) + 5; x < p.width; ++x) swatch += isRed(p.at(x, y));
+  EXPECT_GT(swatch, 20);
+}
+
 // A log x axis (the speed axis of the summary charts): y = log10(x) over x in [1, 100] is a
 // straight line on it, so the red line's row falls linearly with the column, within 1.5 px.
 TEST_F(ChartTest, LogAxisPlacesPointsByDecade) {
