@@ -485,7 +485,10 @@ struct Simulation::Impl {
   double angle_rad = 0;
 
   HealthFlag flag;
-  std::int64_t flagStepPair = 0, flagStepBody = 0;  // the step a problem found now belongs to
+  // The step a problem found in the pairs or the second half kick belongs to: the running one
+  // (stepCount) in a sweep, the first one (stepCount + 1) in computeInitialForces. Problems of
+  // walls and gravity always belong to the step the positions are advanced into, stepCount + 1.
+  std::int64_t flagStepPair = 0;
 
   explicit Impl(const SimParams& p) : params(p) {
     params.validate();
@@ -849,7 +852,7 @@ struct Simulation::Impl {
     }
     const double rho2 = x * x + y * y;
     if (rho2 > R * R || std::abs(z) > halfL) {
-      record(2, flagStepBody, idOf[i], -1, std::sqrt(rho2), std::abs(z));
+      record(2, stepCount + 1, idOf[i], -1, std::sqrt(rho2), std::abs(z));
     }
     std::uint8_t mask = wallMask[i];
     const double limit = params.integration.maxOverlapFraction * r;
@@ -888,7 +891,7 @@ struct Simulation::Impl {
         nz = w == 1 ? 1.0 : -1.0;
         mu = params.material.muFaceplate;
       }
-      if (delta > limit) record(1, flagStepBody, idOf[i], -1 - w, delta / r, params.integration.maxOverlapFraction);
+      if (delta > limit) record(1, stepCount + 1, idOf[i], -1 - w, delta / r, params.integration.maxOverlapFraction);
       // Contact point c in the middle of the overlap; lever from the centre L = -l n.
       const double l = r - 0.5 * delta;
       const double cx = x - l * nx, cy = y - l * ny;
@@ -1008,12 +1011,16 @@ struct Simulation::Impl {
     }
   }
 
+  void ensurePairBuffers() {
+    if (static_cast<int>(pairBuffers.size()) < threads) pairBuffers.resize(threads);
+    for (auto& b : pairBuffers) b.ensure(maxRowEntries);
+  }
+
   // The pair loop over slabs in two colours (see the top of the file); frc/trq hold gravity and
   // the walls already.
   template <bool PerPair, bool Update>
   void pairForces() {
-    if (static_cast<int>(pairBuffers.size()) < threads) pairBuffers.resize(threads);
-    for (auto& b : pairBuffers) b.ensure(maxRowEntries);
+    ensurePairBuffers();
 #pragma omp parallel num_threads(threads)
     {
       PairBuffers& buffers = pairBuffers[omp_get_thread_num()];
@@ -1121,8 +1128,7 @@ struct Simulation::Impl {
   // segment waits until the next segment has done its first pair(b), and then finishes b.
   template <bool PerPair, bool Record>
   double sweep(bool next) {
-    if (static_cast<int>(pairBuffers.size()) < threads) pairBuffers.resize(threads);
-    for (auto& b : pairBuffers) b.ensure(maxRowEntries);
+    ensurePairBuffers();
     const int nSeg = static_cast<int>(sweepBegin.size()) - 1;
     if (static_cast<int>(segments.size()) < nSeg) segments = std::vector<SweepSegment>(nSeg);
     for (int k = 0; k < nSeg; ++k) {
@@ -1240,14 +1246,12 @@ struct Simulation::Impl {
   void runStepsT(std::int64_t nSteps) {
     if (Record) wallRecord.resize(9 * n(), 0.0);
     const double halfSkin = 0.5 * params.integration.skin_m;
-    flagStepBody = stepCount + 1;
     double maxDisp2 = advanceAll<PerPair, Record>();
     advanceClock();
     for (std::int64_t q = 1;; ++q) {
       if (!listValid || maxDisp2 > halfSkin * halfSkin) rebuild();
       const bool next = q < nSteps;
       flagStepPair = stepCount;
-      flagStepBody = stepCount + 1;
       maxDisp2 = sweep<PerPair, Record>(next);
       if (flag.rank != 0 && flag.step <= stepCount) return;
       if (!next) return;
@@ -1258,7 +1262,7 @@ struct Simulation::Impl {
   void runSteps(std::int64_t nSteps) {
     if (nSteps <= 0) return;
     if (!forcesValid) {  // history untouched; its problems count for the first step
-      flagStepPair = flagStepBody = stepCount + 1;
+      flagStepPair = stepCount + 1;
       computeInitialForces();
     }
     const bool pp = perPairStiffness;
