@@ -77,6 +77,7 @@ struct PairBuffers {
   std::size_t capacity = 0;           // slots per field
   std::vector<double> data;
   std::vector<std::int32_t> k, i, j, clear;
+  std::vector<std::int32_t> row;  // the particle of each entry of the chunk
   std::vector<double> acc;  // 6 per particle of a chunk: its own force and torque sums
   void ensure(int maxRowEntries) {
     const std::size_t want = kChunk + static_cast<std::size_t>(maxRowEntries) + kPad;
@@ -87,6 +88,7 @@ struct PairBuffers {
     i.assign(capacity, 0);
     j.assign(capacity, 0);
     clear.assign(capacity, 0);
+    row.assign(capacity + kPad, 0);
     acc.assign(6 * static_cast<std::size_t>(kChunk), 0.0);
   }
   double* field(int q) { return data.data() + q * capacity; }
@@ -241,8 +243,9 @@ constexpr int kParticleChunk = 1024;
 // Pass 1 of the pair loop over the list entries k0..k1-1: the distance test, branch-free. Every
 // entry is written to the next contact slot, which is kept (m advances) when the spheres
 // touch; the other entries are listed in `clear` (their springs are reset). Returns m.
+// row[k - kRow] is the particle of entry k (the chunk's rows, built by pairSlab).
 inline int distancePassScalar(const double* __restrict P, const std::int32_t* __restrict row,
-                        const std::int32_t* __restrict nb, std::int32_t k0, std::int32_t k1,
+                        const std::int32_t* __restrict nb, std::int32_t k0, std::int32_t k1, std::int32_t kRow,
                         std::int32_t* __restrict slotK, std::int32_t* __restrict slotI,
                         std::int32_t* __restrict slotJ, std::int32_t* __restrict clear,
                         int& nClearOut) {
@@ -250,7 +253,7 @@ inline int distancePassScalar(const double* __restrict P, const std::int32_t* __
   for (std::int32_t k = k0; k < k1; ++k) {
     // The partner's record a few entries ahead: slab s+1 is not in cache yet.
     __builtin_prefetch(P + kStride * nb[std::min(k + kPrefetchAhead, k1 - 1)]);
-    const std::int32_t pi = row[k], j = nb[k];
+    const std::int32_t pi = row[k - kRow], j = nb[k];
     const double dx = P[kStride * pi] - P[kStride * j], dy = P[kStride * pi + 1] - P[kStride * j + 1];
     const double dz = P[kStride * pi + 2] - P[kStride * j + 2];
     const double rsum = P[kStride * pi + 3] + P[kStride * j + 3];
@@ -273,8 +276,8 @@ inline int distancePassScalar(const double* __restrict P, const std::int32_t* __
 // same order (no FMA), and compress-stores of the kept and the cleared entries in list order.
 __attribute__((target("avx512f"))) int distancePassAvx512(
     const double* __restrict P, const std::int32_t* __restrict row, const std::int32_t* __restrict nb,
-    std::int32_t k0, std::int32_t k1, std::int32_t* __restrict slotK, std::int32_t* __restrict slotI,
-    std::int32_t* __restrict slotJ, std::int32_t* __restrict clear, int& nClearOut) {
+    std::int32_t k0, std::int32_t k1, std::int32_t kRow, std::int32_t* __restrict slotK,
+    std::int32_t* __restrict slotI, std::int32_t* __restrict slotJ, std::int32_t* __restrict clear, int& nClearOut) {
   int m = 0, nClear = 0;
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   // A masked gather with a zero source: the plain one leaves GCC 12 warning about its
@@ -283,7 +286,7 @@ __attribute__((target("avx512f"))) int distancePassAvx512(
   std::int32_t k = k0;
   for (; k + 8 <= k1; k += 8) {
     for (int q = 0; q < 8; ++q) __builtin_prefetch(P + kStride * nb[std::min(k + kPrefetchAhead + q, k1 - 1)]);
-    const __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + k));
+    const __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + (k - kRow)));
     const __m256i vj = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(nb + k));
     const __m256i oi = _mm256_slli_epi32(vi, 4), oj = _mm256_slli_epi32(vj, 4);  // kStride = 16
     const __m512d dx = _mm512_sub_pd(DRUMSEG_GATHER(oi, P), DRUMSEG_GATHER(oj, P));
@@ -302,13 +305,14 @@ __attribute__((target("avx512f"))) int distancePassAvx512(
     nClear += 8 - kept;
   }
   int tailClear = 0;
-  const int tail = distancePassScalar(P, row, nb, k, k1, slotK + m, slotI + m, slotJ + m, clear + nClear, tailClear);
+  const int tail = distancePassScalar(P, row, nb, k, k1, kRow, slotK + m, slotI + m, slotJ + m, clear + nClear, tailClear);
   nClearOut = nClear + tailClear;
   return m + tail;
 }
 #undef DRUMSEG_GATHER
 #endif
 
+// row[0..k1-k0) holds the particle of entries k0..k1-1.
 inline int distancePass(const double* __restrict P, const std::int32_t* __restrict row,
                         const std::int32_t* __restrict nb, std::int32_t k0, std::int32_t k1,
                         std::int32_t* __restrict slotK, std::int32_t* __restrict slotI,
@@ -316,9 +320,9 @@ inline int distancePass(const double* __restrict P, const std::int32_t* __restri
                         int& nClearOut, [[maybe_unused]] bool portable) {
 #ifdef DRUMSEG_DISTANCE_AVX512
   static const bool avx512 = __builtin_cpu_supports("avx512f");
-  if (avx512 && !portable) return distancePassAvx512(P, row, nb, k0, k1, slotK, slotI, slotJ, clear, nClearOut);
+  if (avx512 && !portable) return distancePassAvx512(P, row, nb, k0, k1, k0, slotK, slotI, slotJ, clear, nClearOut);
 #endif
-  return distancePassScalar(P, row, nb, k0, k1, slotK, slotI, slotJ, clear, nClearOut);
+  return distancePassScalar(P, row, nb, k0, k1, k0, slotK, slotI, slotJ, clear, nClearOut);
 }
 
 inline bool anyOverlap(const double* __restrict delta, const double* __restrict minR,
@@ -440,7 +444,6 @@ struct Simulation::Impl {
   std::vector<std::int32_t> nbrOffset;  // n + 1
   std::vector<std::int32_t> nbr;
   std::vector<double> hist;             // 3 per entry: spring of i relative to j
-  std::vector<std::int32_t> nbrRow;     // per entry: i (derived, not in checkpoints)
   std::vector<double> pairMass;         // per entry: sqrt(mEff) (fixed k) or mEff (per pair)
   std::vector<std::int32_t> slabBegin;  // particle index range of each x slab
   std::vector<int> sweepBegin;          // slab segments of a sweep (derived)
@@ -666,19 +669,18 @@ struct Simulation::Impl {
     rebuildSeconds += omp_get_wtime() - startTime;
   }
 
-  // What the list implies: the pair mass terms (once per rebuild instead of a division and a
-  // root per contact and step), the row of each entry and the threads' slab ranges.
+  // What the list implies: the pair mass terms (once per rebuild: computing them per contact
+  // and step, a division and a root, measured 1.5-4% slower than reading them) and the
+  // threads' slab ranges. The row of each entry is not stored: pairSlab writes it per chunk.
   void deriveFromList() {
     const std::int64_t np = static_cast<std::int64_t>(n());
     pairMass.resize(nbr.size());
-    nbrRow.resize(nbr.size());
     maxRowEntries = 0;
     for (std::int64_t i = 0; i < np; ++i) maxRowEntries = std::max(maxRowEntries, nbrOffset[i + 1] - nbrOffset[i]);
     const bool pp = perPairStiffness;
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (std::int64_t i = 0; i < np; ++i)
       for (std::int32_t k = nbrOffset[i]; k < nbrOffset[i + 1]; ++k) {
-        nbrRow[k] = static_cast<std::int32_t>(i);
         const double mi = mass[i], mj = mass[nbr[k]];
         const double mEff = mi * mj / (mi + mj);
         pairMass[k] = pp ? mEff : std::sqrt(mEff);
@@ -947,6 +949,7 @@ struct Simulation::Impl {
     std::int32_t* slotI = b.i.data();
     std::int32_t* slotJ = b.j.data();
     std::int32_t* clear = b.clear.data();
+    std::int32_t* row = b.row.data();
     const std::int32_t* OFF = nbrOffset.data();
     double* H = hist.data();
     ContactLawArgs law;
@@ -981,9 +984,14 @@ struct Simulation::Impl {
       ++i;
       while (i < end && OFF[i + 1] - k0 <= PairBuffers::kChunk && i - i0 < PairBuffers::kChunk) ++i;
       const std::int32_t k1 = OFF[i];
+      // The particle of each entry, in whole vectors: a particle's stores past its own entries
+      // are overwritten by the next particles'.
+      for (std::int32_t p = i0; p < i; ++p)
+        for (std::int32_t e = OFF[p] - k0; e < OFF[p + 1] - k0; e += PairBuffers::kPad)
+          for (int u = 0; u < PairBuffers::kPad; ++u) row[e + u] = p;
       // Pass 1.
       int nClear = 0;
-      const int m = distancePass(kin.data(), nbrRow.data(), nbr.data(), k0, k1, slotK, slotI, slotJ,
+      const int m = distancePass(kin.data(), row, nbr.data(), k0, k1, slotK, slotI, slotJ,
                                  clear, nClear, portableDistance);
       if constexpr (Update) {
         for (int q = 0; q < nClear; ++q) H[3 * clear[q]] = H[3 * clear[q] + 1] = H[3 * clear[q] + 2] = 0.0;
@@ -1660,7 +1668,7 @@ std::size_t Simulation::memoryBytes() const {
   const Impl& s = *impl_;
   auto b = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
   std::size_t total = b(s.kin) + b(s.mass) +
-                      b(s.invMass) + b(s.invInertia) + b(s.sqrtMass) + b(s.pairMass) + b(s.nbrRow) + b(s.species) + b(s.idOf) + b(s.indexOf) +
+                      b(s.invMass) + b(s.invInertia) + b(s.sqrtMass) + b(s.pairMass) + b(s.species) + b(s.idOf) + b(s.indexOf) +
                       b(s.built) + b(s.wallXi) + b(s.wallMask) + b(s.nbrOffset) + b(s.nbr) + b(s.hist) +
                       b(s.slabBegin) + b(s.cellOf) + b(s.cellStart) + b(s.perm) +
                       b(s.prevOffset) + b(s.prevNbr) + b(s.prevHist) + b(s.slabEntries) +
