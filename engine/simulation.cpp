@@ -36,8 +36,10 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <type_traits>
 
 #include "engine/contact_law.h"
+#include "engine/huge_page_allocator.h"
 #include "engine/simulation.h"
 #include "engine/simulation_access.h"
 
@@ -428,23 +430,23 @@ struct Simulation::Impl {
   // One 128-byte record per particle (two cache lines) with all the pair loop and the
   // integrator read and write: x, y, z, radius, velocity, angular velocity, force (incl.
   // gravity) and torque of the last step; offsets kVel, kOmg, kFrc, kTrq.
-  std::vector<double> kin;
-  std::vector<double> mass, invMass, invInertia;
-  std::vector<double> sqrtMass;  // for the wall damping, sqrt(mi)
+  HugeArray<double> kin;
+  HugeArray<double> mass, invMass, invInertia;
+  HugeArray<double> sqrtMass;  // for the wall damping, sqrt(mi)
   std::vector<Species> species;
   std::vector<std::int32_t> idOf;     // internal index -> id
   std::vector<std::int32_t> indexOf;  // id -> internal index
   // x, y, z, r per particle at the last rebuild (4 doubles): the reference of the skin test
   // and the compact input of the candidate scan.
-  std::vector<double> built;
-  std::vector<double> wallXi;         // 3 walls x 3 doubles per particle
-  std::vector<std::uint8_t> wallMask; // bit w: the spring of wall w may be non-zero
+  HugeArray<double> built;
+  HugeArray<double> wallXi;           // 3 walls x 3 doubles per particle
+  HugeArray<std::uint8_t> wallMask;   // bit w: the spring of wall w may be non-zero
 
   // Neighbour list (valid while listValid).
-  std::vector<std::int32_t> nbrOffset;  // n + 1
-  std::vector<std::int32_t> nbr;
-  std::vector<double> hist;             // 3 per entry: spring of i relative to j
-  std::vector<double> pairMass;         // per entry: sqrt(mEff) (fixed k) or mEff (per pair)
+  HugeArray<std::int32_t> nbrOffset;  // n + 1
+  HugeArray<std::int32_t> nbr;
+  HugeArray<double> hist;             // 3 per entry: spring of i relative to j
+  HugeArray<double> pairMass;         // per entry: sqrt(mEff) (fixed k) or mEff (per pair)
   std::vector<std::int32_t> slabBegin;  // particle index range of each x slab
   std::vector<int> sweepBegin;          // slab segments of a sweep (derived)
   std::vector<SweepSegment> segments;
@@ -461,15 +463,15 @@ struct Simulation::Impl {
 
   // Scratch reused across rebuilds (no allocation in the steady state).
   std::vector<std::int32_t> cellOf, cellStart, perm;
-  std::vector<std::int32_t> prevOffset, prevNbr;  // the list before the rebuild, old indices
-  std::vector<double> prevHist;
+  HugeArray<std::int32_t> prevOffset, prevNbr;  // the list before the rebuild, old indices
+  HugeArray<double> prevHist;
   std::vector<std::int32_t> scratchI;
   // The rebuild's second copy of every per-particle array: it permutes into these and swaps.
   struct Spares {
-    std::vector<double> kin, wallXi, mass, invMass, invInertia, sqrtMass;
+    HugeArray<double> kin, wallXi, mass, invMass, invInertia, sqrtMass;
     std::vector<Species> species;
     std::vector<std::int32_t> idOf;
-    std::vector<std::uint8_t> wallMask;
+    HugeArray<std::uint8_t> wallMask;
     std::vector<double> wallRecord;
   } spares;
   std::vector<std::vector<std::int32_t>> slabNbr, slabCount;
@@ -1382,8 +1384,8 @@ class Writer {
     const auto* p = reinterpret_cast<const std::uint8_t*>(&v);
     out_.insert(out_.end(), p, p + sizeof(T));
   }
-  template <typename T>
-  void vec(const std::vector<T>& v) {
+  template <typename T, typename A>
+  void vec(const std::vector<T, A>& v) {
     pod(static_cast<std::uint64_t>(v.size()));
     const auto* p = reinterpret_cast<const std::uint8_t*>(v.data());
     out_.insert(out_.end(), p, p + sizeof(T) * v.size());
@@ -1402,8 +1404,8 @@ class Reader {
     std::memcpy(&v, in_.data() + at_, sizeof(T));
     at_ += sizeof(T);
   }
-  template <typename T>
-  void vec(std::vector<T>& v) {
+  template <typename T, typename A>
+  void vec(std::vector<T, A>& v) {
     std::uint64_t n = 0;
     pod(n);
     if (n > (in_.size() - at_) / sizeof(T)) throw std::invalid_argument("checkpoint: truncated");
@@ -1666,7 +1668,14 @@ void Simulation::restore(const std::vector<std::uint8_t>& bytes) {
 
 std::size_t Simulation::memoryBytes() const {
   const Impl& s = *impl_;
-  auto b = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
+  // What each array holds from the system, a huge-page array's rounding included.
+  auto b = [](const auto& v) {
+    using V = std::decay_t<decltype(v)>;
+    const std::size_t bytes = v.capacity() * sizeof(typename V::value_type);
+    if constexpr (std::is_same_v<typename V::allocator_type, HugePageAllocator<typename V::value_type>>)
+      return hugePageReserved(bytes);
+    return bytes;
+  };
   std::size_t total = b(s.kin) + b(s.mass) +
                       b(s.invMass) + b(s.invInertia) + b(s.sqrtMass) + b(s.pairMass) + b(s.species) + b(s.idOf) + b(s.indexOf) +
                       b(s.built) + b(s.wallXi) + b(s.wallMask) + b(s.nbrOffset) + b(s.nbr) + b(s.hist) +
