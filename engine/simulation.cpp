@@ -436,8 +436,7 @@ struct Simulation::Impl {
   std::vector<Species> species;
   std::vector<std::int32_t> idOf;     // internal index -> id
   std::vector<std::int32_t> indexOf;  // id -> internal index
-  // x, y, z, r per particle at the last rebuild (4 doubles): the reference of the skin test
-  // and the compact input of the candidate scan.
+  // x, y, z per particle at the last rebuild: the reference of the skin test.
   HugeArray<double> built;
   HugeArray<double> wallXi;           // 3 walls x 3 doubles per particle
   HugeArray<std::uint8_t> wallMask;   // bit w: the spring of wall w may be non-zero
@@ -466,6 +465,7 @@ struct Simulation::Impl {
   HugeArray<std::int32_t> prevOffset, prevNbr;  // the list before the rebuild, old indices
   HugeArray<double> prevHist;
   std::vector<std::int32_t> scratchI;
+  HugeArray<double> scanPoints;  // x, y, z, r per particle: the compact input of the candidate scan
   // The rebuild's second copy of every per-particle array: it permutes into these and swaps.
   struct Spares {
     HugeArray<double> kin, wallXi, mass, invMass, invInertia, sqrtMass;
@@ -602,7 +602,8 @@ struct Simulation::Impl {
     b.idOf.resize(np);
     b.wallMask.resize(np);
     if (recordWall) b.wallRecord.resize(wallRecord.size());
-    built.resize(4 * np);
+    built.resize(3 * np);
+    scanPoints.resize(4 * np);
     const bool rec = recordWall;
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (std::int64_t i = 0; i < npi; ++i) {
@@ -618,7 +619,8 @@ struct Simulation::Impl {
       b.wallMask[i] = wallMask[q];
       indexOf[idOf[q]] = static_cast<std::int32_t>(i);
       if (rec) std::copy_n(&wallRecord[3 * kWalls * q], 3 * kWalls, &b.wallRecord[3 * kWalls * i]);
-      std::copy_n(&kin[kStride * q], 4, &built[4 * i]);
+      std::copy_n(&kin[kStride * q], 3, &built[3 * i]);
+      std::copy_n(&kin[kStride * q], 4, &scanPoints[4 * i]);
     }
     kin.swap(b.kin);
     wallXi.swap(b.wallXi);
@@ -694,7 +696,7 @@ struct Simulation::Impl {
   // r_i + r_max + skin (a small bead reaches few of the 13 cells sized for two big ones). The
   // boundary used is always the one i's cell shares with that cell, so a particle clamped into
   // an edge cell lies beyond it; the margin covers the rounding of the cell assignment.
-  // Candidates are read from the compact `built` and appended without a branch (the slot is
+  // Candidates are read from the compact `scanPoints` and appended without a branch (the slot is
   // kept when they are in range), so slabNbr has slack beyond slabEntries[s].
   void buildSlab(int s, double skin, double rMax) {
     const double R = params.drum.radius_m, halfL = 0.5 * params.drum.length_m;
@@ -702,7 +704,7 @@ struct Simulation::Impl {
     auto& out = slabNbr[s];
     auto& cnt = slabCount[s];
     cnt.assign(slabBegin[s + 1] - slabBegin[s], 0);
-    const double* __restrict X = built.data();
+    const double* __restrict X = scanPoints.data();
     std::size_t used = 0;
     for (int iy = 0; iy < gridNy; ++iy) {
       for (int iz = 0; iz < gridNz; ++iz) {
@@ -866,7 +868,7 @@ struct Simulation::Impl {
       if (w == 0) {
         const double inner = R - r;
         if (!(rho2 > inner * inner)) {
-          if constexpr (Update) {
+          if (Update && (mask & 1u)) {  // a clear bit: the spring is zero already
             wallXi[9 * i] = wallXi[9 * i + 1] = wallXi[9 * i + 2] = 0.0;
             mask &= ~1u;
           }
@@ -883,7 +885,7 @@ struct Simulation::Impl {
       } else {
         delta = w == 1 ? r - (z + halfL) : r - (halfL - z);
         if (!(delta > 0.0)) {
-          if constexpr (Update) {
+          if (Update && (mask & (1u << w))) {
             wallXi[9 * i + 3 * w] = wallXi[9 * i + 3 * w + 1] = wallXi[9 * i + 3 * w + 2] = 0.0;
             mask &= ~(1u << w);
           }
@@ -1074,7 +1076,7 @@ struct Simulation::Impl {
       kin[kStride * i + kVel + d] += a * kin[kStride * i + kFrc + d];
       kin[kStride * i + kOmg + d] += b * kin[kStride * i + kTrq + d];
       kin[kStride * i + d] += dt * kin[kStride * i + kVel + d];
-      const double u = kin[kStride * i + d] - built[4 * i + d];
+      const double u = kin[kStride * i + d] - built[3 * i + d];
       disp2 += u * u;
     }
     bodyForce<PerPair, true, Record>(i, R, halfL);
@@ -1478,7 +1480,7 @@ std::int64_t Simulation::addParticle(const Eigen::Vector3d& position, double rad
                    radius_m * radius_m;
   s.kin.insert(s.kin.end(), {position.x(), position.y(), position.z(), radius_m, velocity.x(),
                              velocity.y(), velocity.z(), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0});
-  s.built.insert(s.built.end(), {position.x(), position.y(), position.z(), radius_m});
+  s.built.insert(s.built.end(), {position.x(), position.y(), position.z()});
   s.wallXi.insert(s.wallXi.end(), 9, 0.0);
   s.wallMask.push_back(0);
   if (s.recordWall) s.wallRecord.insert(s.wallRecord.end(), 9, 0.0);
@@ -1556,11 +1558,7 @@ std::vector<std::uint8_t> Simulation::checkpoint() const {
   w.vec(s.invInertia);
   w.vec(s.species);
   w.vec(s.idOf);
-  {
-    std::vector<double> x0(3 * s.n());  // the format keeps the positions only
-    for (std::size_t i = 0; i < s.n(); ++i) std::copy_n(&s.built[4 * i], 3, &x0[3 * i]);
-    w.vec(x0);
-  }
+  w.vec(s.built);
   w.vec(s.wallXi);
   w.vec(s.nbrOffset);
   w.vec(s.nbr);
@@ -1612,8 +1610,7 @@ void Simulation::restore(const std::vector<std::uint8_t>& bytes) {
   r.vec(t.invInertia);
   r.vec(t.species);
   r.vec(t.idOf);
-  std::vector<double> x0;
-  r.vec(x0);
+  r.vec(t.built);
   r.vec(t.wallXi);
   r.vec(t.nbrOffset);
   r.vec(t.nbr);
@@ -1632,7 +1629,7 @@ void Simulation::restore(const std::vector<std::uint8_t>& bytes) {
   t.cellZ = cells[2];
   const std::size_t np = t.mass.size();
   if (!r.done() || pr.size() != 4 * np || vel.size() != 3 * np || omg.size() != 3 * np ||
-      frc.size() != 3 * np || trq.size() != 3 * np || t.idOf.size() != np || x0.size() != 3 * np ||
+      frc.size() != 3 * np || trq.size() != 3 * np || t.idOf.size() != np || t.built.size() != 3 * np ||
       t.wallXi.size() != 9 * np || (t.listValid && (t.nbrOffset.size() != np + 1 ||
                                                      t.hist.size() != 3 * t.nbr.size() ||
                                                      static_cast<int>(t.slabBegin.size()) != t.gridNx + 1)) ||
@@ -1646,11 +1643,6 @@ void Simulation::restore(const std::vector<std::uint8_t>& bytes) {
   t.pack(omg, kOmg, 3);
   t.pack(frc, kFrc, 3);
   t.pack(trq, kTrq, 3);
-  t.built.resize(4 * np);
-  for (std::size_t i = 0; i < np; ++i) {
-    std::copy_n(&x0[3 * i], 3, &t.built[4 * i]);
-    t.built[4 * i + 3] = pr[4 * i + 3];
-  }
   t.wallMask.assign(np, 0);
   for (std::size_t i = 0; i < np; ++i)
     for (int w = 0; w < kWalls; ++w)
@@ -1678,7 +1670,7 @@ std::size_t Simulation::memoryBytes() const {
   };
   std::size_t total = b(s.kin) + b(s.mass) +
                       b(s.invMass) + b(s.invInertia) + b(s.sqrtMass) + b(s.pairMass) + b(s.species) + b(s.idOf) + b(s.indexOf) +
-                      b(s.built) + b(s.wallXi) + b(s.wallMask) + b(s.nbrOffset) + b(s.nbr) + b(s.hist) +
+                      b(s.built) + b(s.scanPoints) + b(s.wallXi) + b(s.wallMask) + b(s.nbrOffset) + b(s.nbr) + b(s.hist) +
                       b(s.slabBegin) + b(s.cellOf) + b(s.cellStart) + b(s.perm) +
                       b(s.prevOffset) + b(s.prevNbr) + b(s.prevHist) + b(s.slabEntries) +
                       b(s.scratchI) + b(s.wallRecord);
