@@ -15,6 +15,8 @@ echo "== drumseg engine (1 thread and $ncores threads, $steps timed steps)"
 "$drumseg" bench --steps "$steps" --cache "$out/drumseg_bed.ckpt" | tee "$out/drumseg.txt"
 d1=$(awk '/^RESULT/ && /threads=1 / {for(i=1;i<=NF;i++) if ($i ~ /^psps=/) print substr($i,6)}' "$out/drumseg.txt")
 dn=$(awk -v n="$ncores" '/^RESULT/ && $0 ~ ("threads=" n " ") {for(i=1;i<=NF;i++) if ($i ~ /^psps=/) print substr($i,6)}' "$out/drumseg.txt")
+s1=$(awk '/^RESULT/ && /threads=1 / {for(i=1;i<=NF;i++) if ($i ~ /^stream_GBps=/) print substr($i,13)}' "$out/drumseg.txt")
+sn=$(awk -v n="$ncores" '/^RESULT/ && $0 ~ ("threads=" n " ") {for(i=1;i<=NF;i++) if ($i ~ /^stream_GBps=/) print substr($i,13)}' "$out/drumseg.txt")
 
 l1=""; ln=""
 if command -v lmp >/dev/null && command -v mpirun >/dev/null; then
@@ -45,6 +47,10 @@ ratio() { awk -v a="$1" -v b="$2" 'BEGIN { if (a != "" && b != "" && b > 0) prin
   echo "| drumseg (OpenMP) | ${d1:--} | ${dn:--} | $(ratio "$dn" "$d1") |"
   echo "| LAMMPS GRANULAR (MPI) | ${l1:--} | ${ln:--} | $(ratio "$ln" "$l1") |"
   echo "| drumseg / LAMMPS | $(ratio "$d1" "$l1") | $(ratio "$dn" "$ln") | |"
+  echo
+  echo "The host's memory bandwidth right before each drumseg run (a stream over 2 x 8 MiB, GB/s):"
+  echo "${s1:--} on 1 core, ${sn:--} on $ncores, scaling $(ratio "$sn" "$s1"). On a shared host a second"
+  echo "core often gets little more bandwidth, or less, than one; see docs/performance.md."
 } > "$out/results.md"
 echo; cat "$out/results.md"
 [ -n "$d1" ]

@@ -1,6 +1,8 @@
 // The standard speed case; see benchmark.h.
 #include "engine/benchmark.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <sstream>
@@ -96,6 +98,28 @@ BenchResult runBenchmark(const BenchSettings& s, const std::vector<std::uint8_t>
     progress(m.str());
   }
   return r;
+}
+
+double streamBandwidth_GBps(int threads, std::size_t mib) {
+  const std::int64_t n = static_cast<std::int64_t>(mib * (std::size_t{1} << 20) / sizeof(double));
+  if (n < 1 || threads < 1) throw std::invalid_argument("streamBandwidth_GBps: needs threads >= 1 and mib >= 1");
+  std::vector<double> a(n), b(n);
+  // First touch by the threads that stream them.
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::int64_t i = 0; i < n; ++i) {
+    a[i] = 1.0;
+    b[i] = 2.0;
+  }
+  constexpr int kRounds = 20;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int round = 0; round < kRounds; ++round) {
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::int64_t i = 0; i < n; ++i) a[i] = a[i] * 0.999 + b[i];
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // a converges to 2 / 0.001 = 2000 from below: a check that the loop ran and stayed finite.
+  if (!(a[n / 2] > 1.0 && a[n / 2] < 2000.0)) throw std::runtime_error("streamBandwidth_GBps: wrong result");
+  return kRounds * 3.0 * sizeof(double) * static_cast<double>(n) / seconds / 1e9;
 }
 
 }  // namespace drumseg

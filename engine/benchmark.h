@@ -57,4 +57,10 @@ std::vector<std::uint8_t> settleBenchBed(const BenchSettings& s, int threads,
 BenchResult runBenchmark(const BenchSettings& s, const std::vector<std::uint8_t>& settledBed,
                          int threads, const std::function<void(const std::string&)>& progress = {});
 
+// The machine's memory bandwidth at this moment, as the bench sees it: `threads` threads
+// stream a[i] = a[i] * 0.999 + b[i] over two arrays of `mib` MiB each, 20 times; returns GB/s
+// (3 doubles moved per element). On a shared host a second thread may get little of the
+// bandwidth, which limits the engine's scaling; the bench prints the probe beside its runs.
+double streamBandwidth_GBps(int threads, std::size_t mib = 8);
+
 }  // namespace drumseg

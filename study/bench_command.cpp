@@ -84,20 +84,25 @@ int benchCommand(const std::vector<std::string>& args) {
   }
   if (s.timedSteps < 1) throw std::invalid_argument("--steps must be >= 1");
   const auto bed = loadOrSettle(s, cache);
-  double first = 0;
+  double first = 0, firstStream = 0;
   for (int t : threads) {
+    // The host's bandwidth for this thread count right before the run: on a shared host it
+    // tells how much a second thread gets (docs/performance.md).
+    const double stream = streamBandwidth_GBps(t > 0 ? t : all);
+    if (firstStream == 0) firstStream = stream;
     const BenchResult r = runBenchmark(s, bed, t);
     if (first == 0) first = r.particleSteps_per_s;
-    char line[480];
+    char line[560];
     int at = std::snprintf(line, sizeof line,
                            "RESULT threads=%d particles=%zu psps=%.4g steps=%lld wall_s=%.3f "
                            "rebuilds=%lld rebuild_ms=%.2f neighbours_per_particle=%.2f "
-                           "bytes_per_particle=%.0f speedup=%.2f",
+                           "bytes_per_particle=%.0f speedup=%.2f stream_GBps=%.1f stream_speedup=%.2f",
                            r.threads, r.particles, r.particleSteps_per_s,
                            static_cast<long long>(r.steps), r.wall_s,
                            static_cast<long long>(r.rebuilds),
                            r.rebuilds ? 1e3 * r.rebuild_s / static_cast<double>(r.rebuilds) : 0.0,
-                           r.neighboursPerParticle, r.bytesPerParticle, r.particleSteps_per_s / first);
+                           r.neighboursPerParticle, r.bytesPerParticle, r.particleSteps_per_s / first,
+                           stream, stream / firstStream);
     if (s.pieceSteps > 0)
       std::snprintf(line + at, sizeof line - at, " piece=%lld piece_median_psps=%.4g piece_fast10_psps=%.4g",
                     static_cast<long long>(s.pieceSteps), r.pieceMedian_per_s, r.pieceFastTenth_per_s);

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <stdexcept>
 
 #include "engine/benchmark.h"
 
@@ -35,6 +36,15 @@ TEST(Benchmark, SmallDrumRunsAndReportsNumbers) {
   EXPECT_EQ(p.steps, 50);
   EXPECT_GT(p.pieceMedian_per_s, 0.0);
   EXPECT_GE(p.pieceFastTenth_per_s, p.pieceMedian_per_s);
+}
+
+// The host probe: a bandwidth in a plausible range (0.1 GB/s to 10 TB/s), and bad input refused.
+TEST(Benchmark, StreamProbeGivesABandwidth) {
+  const double one = streamBandwidth_GBps(1, 1);
+  EXPECT_GT(one, 0.1);
+  EXPECT_LT(one, 1e4);
+  EXPECT_THROW(streamBandwidth_GBps(0, 1), std::invalid_argument);
+  EXPECT_THROW(streamBandwidth_GBps(1, 0), std::invalid_argument);
 }
 
 // The standard case: settles (or reads build dir's bench_bed.bin), then 1 thread and all.
