@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -103,8 +104,10 @@ BenchResult runBenchmark(const BenchSettings& s, const std::vector<std::uint8_t>
 double streamBandwidth_GBps(int threads, std::size_t mib) {
   const std::int64_t n = static_cast<std::int64_t>(mib * (std::size_t{1} << 20) / sizeof(double));
   if (n < 1 || threads < 1) throw std::invalid_argument("streamBandwidth_GBps: needs threads >= 1 and mib >= 1");
-  std::vector<double> a(n), b(n);
-  // First touch by the threads that stream them.
+  // Uninitialised, so that the first touch is by the threads that stream them.
+  const std::unique_ptr<double[]> aOwner(new double[n]), bOwner(new double[n]);
+  double* a = aOwner.get();
+  double* b = bOwner.get();
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int64_t i = 0; i < n; ++i) {
     a[i] = 1.0;

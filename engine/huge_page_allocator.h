@@ -1,9 +1,9 @@
 // An allocator for the engine's large per-particle and per-entry arrays: blocks of 1 MiB and
 // more are mapped in whole 2 MiB pages on a 2 MiB boundary and advised for transparent huge
-// pages. A step streams
-// every such array once; with 4 KiB pages the 160k drum's ~200 MB span ~50,000 pages, far
-// beyond the TLB, and each miss is a page walk through the same shared cache the data comes
-// from. Where the kernel gives no huge pages (THP off), the arrays are plain pages.
+// pages. A step streams every such array once; with 4 KiB pages the 160k drum's ~200 MB span
+// ~50,000 pages, far beyond the TLB, and each miss is a page walk through the same shared cache
+// the data comes from. Where the kernel gives no huge pages (THP off), the arrays are plain
+// pages. Smaller blocks come from operator new, 64-byte aligned (whole cache lines).
 #pragma once
 
 #include <cstddef>
