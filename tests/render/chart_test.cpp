@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <utility>
 
 #include "tests/render/pixels.h"
 
@@ -28,23 +29,29 @@ double meanRow(const test::Pixels& p, int x, int top, int bottom, Pred pred) {
   return n ? sum / n : std::nan("");
 }
 
+// A panel with one red series `s` on the axes x and y.
+ChartPanel redLinePanel(Axis x, Axis y, Series s) {
+  ChartPanel panel;
+  panel.x = std::move(x);
+  panel.y = std::move(y);
+  s.colour = Rgb{220, 0, 0};
+  panel.series = {std::move(s)};
+  return panel;
+}
+
 // y = x^2 on fixed axes [0, 1] x [0, 1]: in every column of the plot area the red line's mean
 // row sits where the curve maps, to within 1.5 px (the line is 2.5 px wide; where it is steep
 // its vertical extent grows but stays centred on the curve).
 TEST_F(ChartTest, LineFollowsKnownCurve) {
   OffscreenContext ctx(64, 64);
-  ChartPanel panel;
-  panel.title = "y = x^2";
-  panel.x = {"x (m)", 0.0, 1.0};
-  panel.y = {"y (m)", 0.0, 1.0};
   Series s{"x^2", {}, {}};
-  s.colour = Rgb{220, 0, 0};
   for (int i = 0; i <= 400; ++i) {
     const double x = i / 400.0;
     s.x.push_back(x);
     s.y.push_back(x * x);
   }
-  panel.series = {s};
+  ChartPanel panel = redLinePanel({"x (m)", 0.0, 1.0}, {"y (m)", 0.0, 1.0}, s);
+  panel.title = "y = x^2";
   panel.legend = false;
   const auto path = test::outDir() / "chart_parabola.png";
   const PlotArea a = writeChart(ctx, panel, 900, 600, path);
@@ -75,12 +82,8 @@ TEST_F(ChartTest, LineFollowsKnownCurve) {
 // red swatch lies right of it.
 TEST_F(ChartTest, LegendOutsideRightHidesNoData) {
   OffscreenContext ctx(64, 64);
-  ChartPanel panel;
-  panel.x = {"x (m)", 0.0, 1.0};
-  panel.y = {"y (m)", 0.0, 1.0};
-  Series s{"a line along the top", {0.0, 1.0}, {0.95, 0.95}};
-  s.colour = Rgb{220, 0, 0};
-  panel.series = {s};
+  ChartPanel panel = redLinePanel({"x (m)", 0.0, 1.0}, {"y (m)", 0.0, 1.0},
+                                  Series{"a line along the top", {0.0, 1.0}, {0.95, 0.95}});
   panel.legendCorner = ChartPanel::LegendCorner::OutsideRight;
   const auto path = test::outDir() / "chart_legend_outside.png";
   const PlotArea a = writeChart(ctx, panel, 900, 600, path);
@@ -100,17 +103,13 @@ TEST_F(ChartTest, LegendOutsideRightHidesNoData) {
 // straight line on it, so the red line's row falls linearly with the column, within 1.5 px.
 TEST_F(ChartTest, LogAxisPlacesPointsByDecade) {
   OffscreenContext ctx(64, 64);
-  ChartPanel panel;
-  panel.x = {"speed (rpm)", 1.0, 100.0, true};
-  panel.y = {"decades", 0.0, 2.0};
   Series s{"log10", {}, {}};
-  s.colour = Rgb{220, 0, 0};
   for (int i = 0; i <= 40; ++i) {
     const double x = std::pow(10.0, i / 20.0);
     s.x.push_back(x);
     s.y.push_back(std::log10(x));
   }
-  panel.series = {s};
+  ChartPanel panel = redLinePanel({"speed (rpm)", 1.0, 100.0, true}, {"decades", 0.0, 2.0}, s);
   panel.legend = false;
   const auto path = test::outDir() / "chart_log.png";
   const PlotArea a = writeChart(ctx, panel, 800, 500, path);
