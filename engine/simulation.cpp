@@ -245,9 +245,9 @@ constexpr int kParticleChunk = 1024;
 // Pass 1 of the pair loop over the list entries k0..k1-1: the distance test, branch-free. Every
 // entry is written to the next contact slot, which is kept (m advances) when the spheres
 // touch; the other entries are listed in `clear` (their springs are reset). Returns m.
-// row[k - kRow] is the particle of entry k (the chunk's rows, built by pairSlab).
+// row[k - k0] is the particle of entry k (the chunk's rows, built by pairSlab).
 inline int distancePassScalar(const double* __restrict P, const std::int32_t* __restrict row,
-                        const std::int32_t* __restrict nb, std::int32_t k0, std::int32_t k1, std::int32_t kRow,
+                        const std::int32_t* __restrict nb, std::int32_t k0, std::int32_t k1,
                         std::int32_t* __restrict slotK, std::int32_t* __restrict slotI,
                         std::int32_t* __restrict slotJ, std::int32_t* __restrict clear,
                         int& nClearOut) {
@@ -255,7 +255,7 @@ inline int distancePassScalar(const double* __restrict P, const std::int32_t* __
   for (std::int32_t k = k0; k < k1; ++k) {
     // The partner's record a few entries ahead: slab s+1 is not in cache yet.
     __builtin_prefetch(P + kStride * nb[std::min(k + kPrefetchAhead, k1 - 1)]);
-    const std::int32_t pi = row[k - kRow], j = nb[k];
+    const std::int32_t pi = row[k - k0], j = nb[k];
     const double dx = P[kStride * pi] - P[kStride * j], dy = P[kStride * pi + 1] - P[kStride * j + 1];
     const double dz = P[kStride * pi + 2] - P[kStride * j + 2];
     const double rsum = P[kStride * pi + 3] + P[kStride * j + 3];
@@ -278,8 +278,8 @@ inline int distancePassScalar(const double* __restrict P, const std::int32_t* __
 // same order (no FMA), and compress-stores of the kept and the cleared entries in list order.
 __attribute__((target("avx512f"))) int distancePassAvx512(
     const double* __restrict P, const std::int32_t* __restrict row, const std::int32_t* __restrict nb,
-    std::int32_t k0, std::int32_t k1, std::int32_t kRow, std::int32_t* __restrict slotK,
-    std::int32_t* __restrict slotI, std::int32_t* __restrict slotJ, std::int32_t* __restrict clear, int& nClearOut) {
+    std::int32_t k0, std::int32_t k1, std::int32_t* __restrict slotK, std::int32_t* __restrict slotI,
+    std::int32_t* __restrict slotJ, std::int32_t* __restrict clear, int& nClearOut) {
   int m = 0, nClear = 0;
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   // A masked gather with a zero source: the plain one leaves GCC 12 warning about its
@@ -288,7 +288,7 @@ __attribute__((target("avx512f"))) int distancePassAvx512(
   std::int32_t k = k0;
   for (; k + 8 <= k1; k += 8) {
     for (int q = 0; q < 8; ++q) __builtin_prefetch(P + kStride * nb[std::min(k + kPrefetchAhead + q, k1 - 1)]);
-    const __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + (k - kRow)));
+    const __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + (k - k0)));
     const __m256i vj = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(nb + k));
     const __m256i oi = _mm256_slli_epi32(vi, 4), oj = _mm256_slli_epi32(vj, 4);  // kStride = 16
     const __m512d dx = _mm512_sub_pd(DRUMSEG_GATHER(oi, P), DRUMSEG_GATHER(oj, P));
@@ -307,7 +307,7 @@ __attribute__((target("avx512f"))) int distancePassAvx512(
     nClear += 8 - kept;
   }
   int tailClear = 0;
-  const int tail = distancePassScalar(P, row, nb, k, k1, kRow, slotK + m, slotI + m, slotJ + m, clear + nClear, tailClear);
+  const int tail = distancePassScalar(P, row + (k - k0), nb, k, k1, slotK + m, slotI + m, slotJ + m, clear + nClear, tailClear);
   nClearOut = nClear + tailClear;
   return m + tail;
 }
@@ -322,9 +322,9 @@ inline int distancePass(const double* __restrict P, const std::int32_t* __restri
                         int& nClearOut, [[maybe_unused]] bool portable) {
 #ifdef DRUMSEG_DISTANCE_AVX512
   static const bool avx512 = __builtin_cpu_supports("avx512f");
-  if (avx512 && !portable) return distancePassAvx512(P, row, nb, k0, k1, k0, slotK, slotI, slotJ, clear, nClearOut);
+  if (avx512 && !portable) return distancePassAvx512(P, row, nb, k0, k1, slotK, slotI, slotJ, clear, nClearOut);
 #endif
-  return distancePassScalar(P, row, nb, k0, k1, k0, slotK, slotI, slotJ, clear, nClearOut);
+  return distancePassScalar(P, row, nb, k0, k1, slotK, slotI, slotJ, clear, nClearOut);
 }
 
 inline bool anyOverlap(const double* __restrict delta, const double* __restrict minR,
