@@ -2,7 +2,7 @@
 # `make bench`: drumseg's engine beside LAMMPS on the same drum (D = 100 mm, L = 10 mm, paper
 # beads at volume ratio 1, ~42k spheres, settled, then 8 rpm, dt 2e-5 s, kn 80 N/m, kt 2/7 kn),
 # measured one after the other in this one run, so the ratios compare like with like.
-# usage: .bench/run.sh BUILD/drumseg [STEPS]
+# usage: .bench/run.sh BUILD/drumseg [STEPS]   (BENCH_ROUNDS=N: drumseg rounds, default 3)
 # Writes out/bench/: the settled beds (cached), LAMMPS logs, and results.md (the table).
 set -u
 drumseg=${1:?usage: .bench/run.sh path/to/drumseg [steps]}
@@ -11,12 +11,18 @@ here=$(cd "$(dirname "$0")" && pwd)
 out=out/bench; mkdir -p "$out"
 ncores=$(nproc)
 
-echo "== drumseg engine (1 thread and $ncores threads, $steps timed steps)"
-"$drumseg" bench --steps "$steps" --cache "$out/drumseg_bed.ckpt" | tee "$out/drumseg.txt"
-d1=$(awk '/^RESULT/ && /threads=1 / {for(i=1;i<=NF;i++) if ($i ~ /^psps=/) print substr($i,6)}' "$out/drumseg.txt")
-dn=$(awk -v n="$ncores" '/^RESULT/ && $0 ~ ("threads=" n " ") {for(i=1;i<=NF;i++) if ($i ~ /^psps=/) print substr($i,6)}' "$out/drumseg.txt")
-s1=$(awk '/^RESULT/ && /threads=1 / {for(i=1;i<=NF;i++) if ($i ~ /^stream_GBps=/) print substr($i,13)}' "$out/drumseg.txt")
-sn=$(awk -v n="$ncores" '/^RESULT/ && $0 ~ ("threads=" n " ") {for(i=1;i<=NF;i++) if ($i ~ /^stream_GBps=/) print substr($i,13)}' "$out/drumseg.txt")
+rounds=${BENCH_ROUNDS:-3}
+echo "== drumseg engine ($rounds rounds of 1 thread and $ncores threads, $steps timed steps each)"
+"$drumseg" bench --steps "$steps" --rounds "$rounds" --cache "$out/drumseg_bed.ckpt" | tee "$out/drumseg.txt"
+# field NAME from the MEDIAN line of thread count T
+median() { awk -v t="$1" -v k="$2" '/^MEDIAN/ && $0 ~ ("threads=" t " ") {for(i=1;i<=NF;i++) if (index($i, k "=") == 1) print substr($i, length(k) + 2)}' "$out/drumseg.txt"; }
+d1=$(median 1 psps); dn=$(median "$ncores" psps)
+dnlo=$(median "$ncores" speedup_lowest); dnhi=$(median "$ncores" speedup_highest); dnx=$(median "$ncores" speedup)
+d1lo=$(median 1 psps_lowest); d1hi=$(median 1 psps_highest); dnplo=$(median "$ncores" psps_lowest); dnphi=$(median "$ncores" psps_highest)
+# one line per round: rates, ratio and the host probes
+roundsText=$(awk -v n="$ncores" '/^RESULT/ {r=""; t=""; p=""; g=""; for(i=1;i<=NF;i++) {if ($i ~ /^round=/) r=substr($i,7)+0; if ($i ~ /^threads=/) t=substr($i,9); if ($i ~ /^psps=/) p=substr($i,6); if ($i ~ /^stream_GBps=/) g=substr($i,13)}
+  if (t == 1) {one[r]=p; s1[r]=g} else if (t == n) {all[r]=p; sn[r]=g; if (r > last) last=r}}
+  END {for (r = 1; r <= last; r++) printf "| %d | %s | %s | %.2f | %s | %s |\n", r, one[r], all[r], all[r] / one[r], s1[r], sn[r]}' "$out/drumseg.txt")
 
 l1=""; ln=""
 if command -v lmp >/dev/null && command -v mpirun >/dev/null; then
@@ -41,16 +47,25 @@ ratio() { awk -v a="$1" -v b="$2" 'BEGIN { if (a != "" && b != "" && b > 0) prin
   echo "# Engine speed, $(date -u +%Y-%m-%d), $(nproc) cores ($(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'))"
   echo
   echo "Rotation onset of the settled bed at 8 rpm, $steps timed steps, particle-steps per second."
+  echo "drumseg: the median of $rounds rounds (each round runs 1 and $ncores threads, one after the"
+  echo "other; its scaling compares those two runs). LAMMPS: one run each."
   echo
   echo "| code | 1 core | $ncores cores | scaling |"
   echo "|---|---|---|---|"
-  echo "| drumseg (OpenMP) | ${d1:--} | ${dn:--} | $(ratio "$dn" "$d1") |"
+  echo "| drumseg (OpenMP) | ${d1:--} | ${dn:--} | ${dnx:--} |"
   echo "| LAMMPS GRANULAR (MPI) | ${l1:--} | ${ln:--} | $(ratio "$ln" "$l1") |"
   echo "| drumseg / LAMMPS | $(ratio "$d1" "$l1") | $(ratio "$dn" "$ln") | |"
   echo
-  echo "The host's memory bandwidth right before each drumseg run (a stream over 2 x 8 MiB, GB/s):"
-  echo "${s1:--} on 1 core, ${sn:--} on $ncores, scaling $(ratio "$sn" "$s1"). On a shared host a second"
-  echo "core often gets little more bandwidth, or less, than one; see docs/performance.md."
+  echo "drumseg over the rounds: 1 core ${d1lo:--} to ${d1hi:--}, $ncores cores ${dnplo:--} to ${dnphi:--},"
+  echo "scaling ${dnlo:--} to ${dnhi:--}. Each round, with the host's memory bandwidth right before"
+  echo "each run (a stream over 2 x 8 MiB, GB/s):"
+  echo
+  echo "| round | 1 core | $ncores cores | scaling | stream, 1 core | stream, $ncores cores |"
+  echo "|---|---|---|---|---|---|"
+  echo "$roundsText"
+  echo
+  echo "On a shared host a second core often gets little more bandwidth, or less, than one, and"
+  echo "the speed changes from second to second; see docs/performance.md."
 } > "$out/results.md"
 echo; cat "$out/results.md"
 [ -n "$d1" ]

@@ -101,6 +101,41 @@ BenchResult runBenchmark(const BenchSettings& s, const std::vector<std::uint8_t>
   return r;
 }
 
+namespace {
+// The middle value, or the mean of the two middle values.
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t h = v.size() / 2;
+  return v.size() % 2 == 1 ? v[h] : 0.5 * (v[h - 1] + v[h]);
+}
+}  // namespace
+
+std::vector<BenchRoundsSummary> summarizeRounds(const std::vector<std::vector<double>>& rates) {
+  if (rates.empty() || rates[0].empty()) throw std::invalid_argument("summarizeRounds: no rounds");
+  const std::size_t counts = rates[0].size();
+  for (const auto& round : rates) {
+    if (round.size() != counts) throw std::invalid_argument("summarizeRounds: rounds of different sizes");
+    for (double r : round)
+      if (!(r > 0.0)) throw std::invalid_argument("summarizeRounds: a rate that is not positive");
+  }
+  std::vector<BenchRoundsSummary> out(counts);
+  for (std::size_t c = 0; c < counts; ++c) {
+    std::vector<double> rate, speedup;
+    for (const auto& round : rates) {
+      rate.push_back(round[c]);
+      speedup.push_back(round[c] / round[0]);
+    }
+    BenchRoundsSummary& s = out[c];
+    s.median_per_s = median(rate);
+    s.lowest_per_s = *std::min_element(rate.begin(), rate.end());
+    s.highest_per_s = *std::max_element(rate.begin(), rate.end());
+    s.medianSpeedup = median(speedup);
+    s.lowestSpeedup = *std::min_element(speedup.begin(), speedup.end());
+    s.highestSpeedup = *std::max_element(speedup.begin(), speedup.end());
+  }
+  return out;
+}
+
 double streamBandwidth_GBps(int threads, std::size_t mib) {
   const std::int64_t n = static_cast<std::int64_t>(mib * (std::size_t{1} << 20) / sizeof(double));
   if (n < 1 || threads < 1) throw std::invalid_argument("streamBandwidth_GBps: needs threads >= 1 and mib >= 1");

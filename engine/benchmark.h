@@ -57,6 +57,18 @@ std::vector<std::uint8_t> settleBenchBed(const BenchSettings& s, int threads,
 BenchResult runBenchmark(const BenchSettings& s, const std::vector<std::uint8_t>& settledBed,
                          int threads, const std::function<void(const std::string&)>& progress = {});
 
+// Rounds of the bench: each round times every thread count once on the same bed and steps, so
+// one round's ratio compares runs seconds apart. rates[round][c] is the rate of thread count c
+// in that round, c = 0 the reference (1 thread). Medians over the rounds are not moved by a slow
+// spell of a shared host in one round; the lowest and highest show the spread.
+struct BenchRoundsSummary {
+  double median_per_s = 0, lowest_per_s = 0, highest_per_s = 0;
+  double medianSpeedup = 0, lowestSpeedup = 0, highestSpeedup = 0;  // rate / rate of c = 0, per round
+};
+// One summary per thread count; throws std::invalid_argument on no rounds, ragged rounds or a
+// rate that is not positive.
+std::vector<BenchRoundsSummary> summarizeRounds(const std::vector<std::vector<double>>& rates);
+
 // The machine's memory bandwidth at this moment, as the bench sees it: `threads` threads
 // stream a[i] = a[i] * 0.999 + b[i] over two arrays of `mib` MiB each, 20 times; returns GB/s
 // (3 doubles moved per element). On a shared host a second thread may get little of the

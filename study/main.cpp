@@ -110,7 +110,7 @@ const Command kCommands[] = {
      drumseg::imaging::photoCommand},
     {"animate", "animate RUN.h5 [--out DIR] [--fps N] [--every K]",
      "PNG sequence of a run's front view (and an MP4 when ffmpeg is installed)", animateCommand},
-    {"bench", "bench [--steps N] [--warmup N] [--piece N] [--cache FILE] [--threads 1,2]",
+    {"bench", "bench [--steps N] [--warmup N] [--piece N] [--rounds N] [--cache FILE] [--threads 1,2]",
      "engine speed on the standard drum: particle-steps/s on 1 thread and all cores", benchCommand},
     {"keys", "keys", "every study-file key with its type, range and default", cmdKeys},
 };

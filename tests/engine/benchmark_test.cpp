@@ -47,6 +47,30 @@ TEST(Benchmark, StreamProbeGivesABandwidth) {
   EXPECT_THROW(streamBandwidth_GBps(1, 0), std::invalid_argument);
 }
 
+// Rounds: medians per thread count (odd and even numbers of rounds), each round's ratio to its
+// own 1-thread run, and bad input refused.
+TEST(Benchmark, RoundsAreSummarisedByMedians) {
+  // Round 2 is a slow spell for 2 threads: its ratio is 1.2, the others' 1.9 and 2.0.
+  const std::vector<std::vector<double>> three = {{1.0e7, 1.9e7}, {1.1e7, 1.32e7}, {0.9e7, 1.8e7}};
+  const auto s = summarizeRounds(three);
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_DOUBLE_EQ(s[0].median_per_s, 1.0e7);
+  EXPECT_DOUBLE_EQ(s[0].lowest_per_s, 0.9e7);
+  EXPECT_DOUBLE_EQ(s[0].highest_per_s, 1.1e7);
+  EXPECT_DOUBLE_EQ(s[0].medianSpeedup, 1.0);
+  EXPECT_DOUBLE_EQ(s[1].median_per_s, 1.8e7);
+  EXPECT_NEAR(s[1].medianSpeedup, 1.9, 1e-12);  // the ratios 1.9, 1.2, 2.0
+  EXPECT_NEAR(s[1].lowestSpeedup, 1.2, 1e-12);
+  EXPECT_NEAR(s[1].highestSpeedup, 2.0, 1e-12);
+  // Four rounds: the mean of the middle two.
+  const auto e = summarizeRounds({{1.0e7, 2.0e7}, {1.0e7, 1.6e7}, {1.0e7, 1.9e7}, {1.0e7, 1.7e7}});
+  EXPECT_DOUBLE_EQ(e[1].median_per_s, 1.8e7);
+  EXPECT_NEAR(e[1].medianSpeedup, 1.8, 1e-12);
+  EXPECT_THROW(summarizeRounds({}), std::invalid_argument);
+  EXPECT_THROW(summarizeRounds({{1.0e7, 2.0e7}, {1.0e7}}), std::invalid_argument);
+  EXPECT_THROW(summarizeRounds({{1.0e7, 0.0}}), std::invalid_argument);
+}
+
 // The standard case: settles (or reads build dir's bench_bed.bin), then 1 thread and all.
 TEST(Benchmark, DISABLED_StandardCase) {
   BenchSettings s;
