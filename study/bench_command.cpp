@@ -90,7 +90,7 @@ int benchCommand(const std::vector<std::string>& args) {
   // Every round runs each thread count once, so that a round's ratio compares runs seconds
   // apart; the MEDIAN lines summarise the rounds (docs/performance.md).
   std::vector<std::vector<double>> rates(rounds);
-  std::vector<int> counted;  // the thread counts as run (0 = all)
+  std::vector<int> counted;  // the thread counts as run (a 0 in --threads is all cores)
   for (int round = 1; round <= rounds; ++round) {
     double firstStream = 0;
     for (int t : threads) {
