@@ -148,16 +148,16 @@ double streamBandwidth_GBps(int threads, std::size_t mib) {
     a[i] = 1.0;
     b[i] = 2.0;
   }
-  constexpr int kRounds = 20;
+  constexpr int kPasses = 20;
   const auto t0 = std::chrono::steady_clock::now();
-  for (int round = 0; round < kRounds; ++round) {
+  for (int pass = 0; pass < kPasses; ++pass) {
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (std::int64_t i = 0; i < n; ++i) a[i] = a[i] * 0.999 + b[i];
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // a converges to 2 / 0.001 = 2000 from below: a check that the loop ran and stayed finite.
   if (!(a[n / 2] > 1.0 && a[n / 2] < 2000.0)) throw std::runtime_error("streamBandwidth_GBps: wrong result");
-  return kRounds * 3.0 * sizeof(double) * static_cast<double>(n) / seconds / 1e9;
+  return kPasses * 3.0 * sizeof(double) * static_cast<double>(n) / seconds / 1e9;
 }
 
 }  // namespace drumseg
