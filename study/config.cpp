@@ -8,9 +8,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <limits>
 #include <numbers>
 #include <set>
@@ -75,6 +77,10 @@ std::string rangeText(const KeyDef& d) {
     std::string s = "one of ";
     for (std::size_t i = 0; i < d.choices.size(); ++i) s += (i ? ", " : "") + d.choices[i];
     return s;
+  }
+  // A double cannot hold 2^64 - 1 (it rounds up to 2^64, which strtoull refuses): print it exactly.
+  if (d.type == Type::Unsigned && d.hi >= 1.8e19) {
+    return "[" + formatNumber(d.lo) + ", " + std::to_string(std::numeric_limits<std::uint64_t>::max()) + "]";
   }
   auto num = [&](double v) {
     if (std::isinf(v)) return std::string(v > 0 ? "inf" : "-inf");
@@ -417,13 +423,65 @@ struct Document {
   Location matrixLoc;
 };
 
+// YAML says the keys of a mapping are unique, but yaml-cpp keeps every repeat and a lookup
+// takes one of them: a repeated key or section would silently override the other.
+void findRepeatedKeys(const YAML::Node& n, const std::string& prefix, const std::string& file, Problems& pr) {
+  if (n.IsSequence()) {
+    for (const auto& x : n) findRepeatedKeys(x, prefix, file, pr);
+    return;
+  }
+  if (!n.IsMap()) return;
+  std::map<std::string, int> firstLine;
+  for (auto it = n.begin(); it != n.end(); ++it) {
+    if (!it->first.IsScalar()) continue;
+    const std::string key = prefix + it->first.Scalar();
+    const int line = it->first.Mark().line + 1;
+    if (auto [at, fresh] = firstLine.emplace(key, line); !fresh) {
+      pr.add(file + ":" + std::to_string(line) + ": key '" + key + "' repeated (first at line " +
+             std::to_string(at->second) + "); each key may appear once, merge the two");
+    }
+    findRepeatedKeys(it->second, key + ".", file, pr);
+  }
+}
+
+// The line of the '---' that starts the second document (a first '---' may open the first).
+int secondDocumentLine(const std::string& text) {
+  int line = 0, markers = 0, lastMarker = 1;
+  bool contentSeen = false;
+  std::istringstream lines(text);
+  for (std::string l; std::getline(lines, l);) {
+    ++line;
+    if (l.rfind("---", 0) == 0 && (l.size() == 3 || std::isspace(static_cast<unsigned char>(l[3])))) {
+      lastMarker = line;
+      if (++markers > 1 || contentSeen) return line;
+    } else if (!l.empty() && l[0] != '#' && l.find_first_not_of(" \t\r") != std::string::npos) {
+      contentSeen = true;
+    }
+  }
+  return lastMarker;
+}
+
 YAML::Node loadYaml(const std::string& path) {
   if (!fs::exists(path)) throw StudyError(path + ": file not found");
+  if (fs::is_directory(path)) throw StudyError(path + ": is a folder, expected a YAML file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw StudyError(path + ": cannot open for reading: " + std::strerror(errno));
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<YAML::Node> docs;
   try {
-    return YAML::LoadFile(path);
+    docs = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     throw StudyError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
   }
+  if (docs.size() > 1) {
+    throw StudyError(path + ":" + std::to_string(secondDocumentLine(text)) + ": a second YAML document " +
+                     "('---'); a study file holds one document: merge them or split them into two files");
+  }
+  Problems pr;
+  YAML::Node root = docs.empty() ? YAML::Node() : docs.front();
+  findRepeatedKeys(root, "", path, pr);
+  pr.throwIfAny();
+  return root;
 }
 
 void readDocument(const std::string& path, FileKind kind, Document& doc, Problems& pr, int depth) {

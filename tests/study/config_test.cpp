@@ -248,6 +248,42 @@ TEST(StudyConfig, ResolvedFilesReadBackAndRefuseEdits) {
   }
 }
 
+TEST(StudyConfig, RepeatedKeysAndSectionsAreRefused) {
+  ScratchDir d("repeated");
+  const std::string f = d.file("s.yaml");
+  // The last value used to win: radius 0.05 m made 16,128 beads of a 1,451-bead plan.
+  writeText(f, edited("  radius_m: 0.02\n", "  radius_m: 0.02\n  radius_m: 0.05\n"));
+  EXPECT_NE(errorOf(f).find(f + ":4: key 'drum.radius_m' repeated (first at line 3)"), std::string::npos)
+      << errorOf(f);
+  writeText(f, edited("fill:\n", "drum:\n  rpm: 3\nfill:\n"));
+  EXPECT_NE(errorOf(f).find(f + ":6: key 'drum' repeated (first at line 2)"), std::string::npos) << errorOf(f);
+  writeText(f, edited("  seed: 7\n", "  seed: 7\n  seed: 7\n"));  // even the same value: one is a slip
+  EXPECT_NE(errorOf(f).find(f + ":8: key 'fill.seed' repeated (first at line 7)"), std::string::npos) << errorOf(f);
+}
+
+TEST(StudyConfig, SecondYamlDocumentIsRefused) {
+  ScratchDir d("documents");
+  const std::string f = d.file("s.yaml");
+  writeText(f, std::string(kStudy) + "---\ndrum:\n  radius_m: 0.05\n");
+  EXPECT_NE(errorOf(f).find(f + ":16: a second YAML document ('---')"), std::string::npos) << errorOf(f);
+  writeText(f, std::string("---\n") + kStudy + "---\n");
+  EXPECT_NE(errorOf(f).find(f + ":17: a second YAML document ('---')"), std::string::npos) << errorOf(f);
+  writeText(f, std::string("---\n") + kStudy);  // one explicit document is fine
+  EXPECT_EQ(errorOf(f), "");
+}
+
+TEST(StudyConfig, SeedRangeIsTheRangeThatIsAccepted) {
+  ScratchDir d("seed");
+  const std::string f = d.file("s.yaml");
+  writeText(f, edited("  seed: 7\n", "  seed: 18446744073709551615\n"));  // 2^64 - 1
+  EXPECT_EQ(errorOf(f), "");
+  writeText(f, edited("  seed: 7\n", "  seed: 18446744073709551616\n"));  // 2^64
+  EXPECT_NE(errorOf(f).find("allowed range [0, 18446744073709551615]"), std::string::npos) << errorOf(f);
+  for (const auto& k : knownKeys()) {
+    if (k.key == "fill.seed") EXPECT_EQ(k.range, "[0, 18446744073709551615]");
+  }
+}
+
 TEST(StudyConfig, ShippedStudiesAreValid) {
   for (const char* name : {"ci", "reduced", "paper"}) {
     const std::string path = std::string(DRUMSEG_SOURCE_DIR) + "/studies/" + name + ".yaml";
