@@ -80,6 +80,28 @@ AnalysisSettings analysisSettingsFrom(const std::map<std::string, std::string>& 
   return a;
 }
 
+namespace {
+
+// The indices compare small (species 1) with big (species 0) beads: another code, or a bed of
+// one kind only, would give M = 0 and a NaN core index with nothing said.
+void requireTwoSpecies(const fs::path& runH5, const std::vector<std::uint8_t>& species) {
+  std::size_t count[2] = {0, 0};
+  for (std::size_t p = 0; p < species.size(); ++p) {
+    if (species[p] > 1) {
+      throw std::runtime_error(runH5.string() + ": /particles/all/species[" + std::to_string(p) + "] = " +
+                               std::to_string(species[p]) + ", allowed 0 (big) or 1 (small)");
+    }
+    ++count[species[p]];
+  }
+  if (count[0] == 0 || count[1] == 0) {
+    throw std::runtime_error(runH5.string() + ": /particles/all/species holds " + std::to_string(count[0]) +
+                             " big (0) and " + std::to_string(count[1]) +
+                             " small (1) beads; the mixing indices need both kinds");
+  }
+}
+
+}  // namespace
+
 RunAnalysis analyzeRun(const fs::path& runH5, const AnalysisSettings& settings,
                        const fs::path& outDirIn, std::ostream& log) {
   const auto wallStart = std::chrono::steady_clock::now();
@@ -103,6 +125,7 @@ RunAnalysis analyzeRun(const fs::path& runH5, const AnalysisSettings& settings,
   out.packingFraction = meta.achievedPackingFraction;
   const double R = meta.radius_m, L = meta.length_m;
 
+  requireTwoSpecies(runH5, meta.species);
   std::vector<double> diameter(n);
   std::vector<std::uint8_t> isSmall(n);
   for (std::size_t p = 0; p < n; ++p) {

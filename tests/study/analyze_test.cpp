@@ -1,0 +1,72 @@
+// `drumseg analyze` refuses a run.h5 whose species codes it cannot read as big and small beads,
+// instead of reporting M = 0 and a NaN core index.
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "study/analyze.h"
+#include "study/run_file.h"
+#include "test_util.h"
+
+namespace drumseg::study {
+namespace {
+
+using testing::ScratchDir;
+
+// Four beads resting in the lower half of a 20 mm drum, two frames.
+std::string writeRun(const ScratchDir& d, const std::vector<std::uint8_t>& species) {
+  RunMeta m;
+  // std::string(...) rather than a literal: g++ 12 warns falsely (-Wrestrict) on that assignment.
+  m.runId = std::string("r-1");
+  m.study = std::string("t");
+  m.label = std::string("rpm=8");
+  m.radius_m = 0.02;
+  m.length_m = 0.004;
+  m.rpm = 8;
+  m.paperRpm = 8;
+  m.volumeRatio = 1;
+  m.dt_s = 2e-5;
+  m.framesPerRevolution = 2;
+  m.nBig = 2;
+  m.nSmall = 2;
+  m.particleRadius_m = {1e-3, 1e-3, 0.4e-3, 0.4e-3};
+  m.species = species;
+  Provenance p;
+  p.threads = 1;
+  const std::string path = d.file("run.h5");
+  writeRunFile(path, m, p, 2, [](std::size_t i, FrameRecord& r) {
+    r.step = static_cast<std::int64_t>(i) * 1000;
+    r.time_s = static_cast<double>(i) * 0.02;
+    r.revolutions = 0.5 * static_cast<double>(i);
+    r.position = {-0.006f, -0.015f, 0, 0.006f, -0.015f, 0, -0.002f, -0.017f, 0, 0.002f, -0.017f, 0};
+    r.velocity.assign(12, 0.0f);
+    r.angularVelocity.assign(12, 0.0f);
+  });
+  return path;
+}
+
+std::string analyzeError(const std::string& runH5, const ScratchDir& d) {
+  std::ostringstream log;
+  try {
+    analyzeRun(runH5, AnalysisSettings{}, d.path() / "analysis", log);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Analyze, UnknownSpeciesCodeIsRefused) {
+  ScratchDir d("analyze_species");
+  const std::string run = writeRun(d, {0, 0, 7, 1});
+  EXPECT_EQ(analyzeError(run, d), run + ": /particles/all/species[2] = 7, allowed 0 (big) or 1 (small)");
+}
+
+TEST(Analyze, BedOfOneKindIsRefused) {
+  ScratchDir d("analyze_one_kind");
+  const std::string run = writeRun(d, {0, 0, 0, 0});
+  EXPECT_EQ(analyzeError(run, d),
+            run + ": /particles/all/species holds 4 big (0) and 0 small (1) beads; the mixing indices need both kinds");
+}
+
+}  // namespace
+}  // namespace drumseg::study
