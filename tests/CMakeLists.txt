@@ -30,3 +30,6 @@ if(TARGET drumseg_render_gl)
     endif()
   endforeach()
 endif()
+
+# The set-up script's ParaView conflict check, with stand-ins for dpkg-query and apt-get.
+add_test(NAME Setup.DepsParaviewConflict COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/setup/deps_paraview_test.sh)
