@@ -5,7 +5,11 @@ list(FILTER RENDER_SOURCES EXCLUDE REGEX ".*/glx_osmesa_shim\\.cpp$")
 add_library(drumseg_render STATIC ${RENDER_SOURCES})
 target_include_directories(drumseg_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(drumseg_render PRIVATE ${OSMESA_INCLUDE_DIR})
-target_link_libraries(drumseg_render PUBLIC ${OSMESA_LIBRARY} ${VTK_LIBRARIES} Eigen3::Eigen)
+# PNG is read through libpng's simplified API directly (VTK's reader does not survive libpng
+# errors).
+find_package(PNG REQUIRED)
+target_link_libraries(drumseg_render PUBLIC ${OSMESA_LIBRARY} ${VTK_LIBRARIES} Eigen3::Eigen
+                      PNG::PNG)
 
 # GLX stand-ins that route VTK's GLEW lookups to OSMesa. They must be linked, exported, into
 # every executable that renders: link drumseg_render_gl and set ENABLE_EXPORTS on it.

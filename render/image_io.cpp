@@ -5,19 +5,20 @@
 #include <vtkErrorCode.h>
 #include <vtkExecutive.h>
 #include <vtkImageData.h>
-#include <vtkImageReader2.h>
 #include <vtkJPEGReader.h>
 #include <vtkNew.h>
-#include <vtkPNGReader.h>
 #include <vtkPNGWriter.h>
 #include <vtkPointData.h>
-#include <vtkSmartPointer.h>
 #include <vtkType.h>
 
+#include <png.h>
+
+#include <algorithm>
 #include <array>
 #include <cstring>
-#include <iterator>
 #include <fstream>
+#include <iterator>
+#include <memory>
 #include <system_error>
 
 namespace drumseg::render {
@@ -83,13 +84,16 @@ std::uint32_t crc32(const unsigned char* data, std::size_t n, std::uint32_t crc 
   return crc;
 }
 
+std::uint32_t bigEndian32(const std::string& bytes, std::size_t at) {
+  const auto* b = reinterpret_cast<const unsigned char*>(bytes.data()) + at;
+  return (std::uint32_t{b[0]} << 24) | (std::uint32_t{b[1]} << 16) | (std::uint32_t{b[2]} << 8) |
+         std::uint32_t{b[3]};
+}
+
 // Walks the PNG chunks (length, type, data, CRC) up to IEND; returns what is wrong, or "".
 std::string pngStructureProblem(const std::string& file) {
   const auto* bytes = reinterpret_cast<const unsigned char*>(file.data());
-  auto be32 = [&](std::size_t at) {
-    return (std::uint32_t{bytes[at]} << 24) | (std::uint32_t{bytes[at + 1]} << 16) |
-           (std::uint32_t{bytes[at + 2]} << 8) | std::uint32_t{bytes[at + 3]};
-  };
+  auto be32 = [&](std::size_t at) { return bigEndian32(file, at); };
   std::size_t at = kPngSignature.size();
   bool sawHeader = false, sawData = false;
   while (true) {
@@ -104,8 +108,11 @@ std::string pngStructureProblem(const std::string& file) {
       return "CRC mismatch in the " + type + " chunk at byte " + std::to_string(at);
     }
     if (!sawHeader && type != "IHDR") return "first chunk is " + type + ", not IHDR";
+    if (!sawHeader && length != 13) {
+      return "IHDR chunk of " + std::to_string(length) + " bytes, expected 13";
+    }
     sawHeader = true;
-    if (type == "IHDR" && length >= 8 && (be32(at + 8) == 0 || be32(at + 12) == 0)) {
+    if (type == "IHDR" && (be32(at + 8) == 0 || be32(at + 12) == 0)) {
       return "zero width or height in IHDR (empty image)";
     }
     if (type == "IDAT") sawData = true;
@@ -114,37 +121,102 @@ std::string pngStructureProblem(const std::string& file) {
   }
 }
 
-}  // namespace
 
-Image readImage(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw ImageError(path, "no such file");
-  if (!std::filesystem::is_regular_file(path, ec)) throw ImageError(path, "not a regular file");
-  {
-    std::ifstream probe(path, std::ios::binary);
-    if (!probe) throw ImageError(path, "cannot open the file for reading");
-  }
-  const auto bytes = std::filesystem::file_size(path, ec);
-  if (ec) throw ImageError(path, "cannot get the file size: " + ec.message());
-  if (bytes == 0) throw ImageError(path, "empty file (0 bytes), no image in it");
+struct Size {
+  std::uint64_t width = 0, height = 0;
+};
 
-  const std::string contents = fileContents(path);
-  vtkSmartPointer<vtkImageReader2> reader;
-  if (contents.compare(0, kPngSignature.size(), kPngSignature) == 0) {
-    // VTK 9.1's PNG reader crashes on a truncated file (libpng longjmps into nothing), so the
-    // chunk structure is checked here first.
-    if (const std::string why = pngStructureProblem(contents); !why.empty()) {
-      throw ImageError(path, "damaged PNG: " + why);
+// Refuses a picture larger than the limit before anything is allocated for its pixels.
+void checkPixelLimit(const std::filesystem::path& path, const char* format, Size size,
+                     std::uint64_t maxPixels) {
+  const std::uint64_t pixels = size.width * size.height;  // both < 2^32: no overflow
+  if (pixels <= maxPixels) return;
+  throw ImageError(path, std::string(format) + " of " + std::to_string(size.width) + "x" +
+                             std::to_string(size.height) + " px = " + std::to_string(pixels) +
+                             " pixels, over the limit of " + std::to_string(maxPixels) +
+                             " pixels" + (maxPixels == kDefaultMaxPixels ? " (2^28)" : "") +
+                             "; if the picture is really that large, raise the limit with "
+                             "drumseg photo --max-pixels N");
+}
+
+// The frame size of a JPEG from its first SOFn marker; {0, 0} when the markers end (or the file
+// does) before one, and libjpeg then says what is wrong.
+Size jpegFrameSize(const std::string& file) {
+  const auto byte = [&](std::size_t at) { return static_cast<unsigned char>(file[at]); };
+  std::size_t at = 2;  // after SOI
+  while (at + 4 <= file.size()) {
+    if (byte(at) != 0xFF) return {};
+    const unsigned char marker = byte(at + 1);
+    if (marker == 0xFF) {  // fill byte
+      ++at;
+      continue;
     }
-    reader = vtkSmartPointer<vtkPNGReader>::New();
-  } else if (contents.size() >= 3 && static_cast<unsigned char>(contents[0]) == 0xFF &&
-             static_cast<unsigned char>(contents[1]) == 0xD8 &&
-             static_cast<unsigned char>(contents[2]) == 0xFF) {
-    reader = vtkSmartPointer<vtkJPEGReader>::New();
-  } else {
-    throw ImageError(path, "not an image: neither PNG nor JPEG (" + std::to_string(bytes) +
-                               " bytes, no PNG or JPEG signature at the start)");
+    if (marker == 0x01 || (marker >= 0xD0 && marker <= 0xD8)) {  // no length field
+      at += 2;
+      continue;
+    }
+    if (marker == 0xD9 || marker == 0xDA) return {};  // EOI or scan data before any frame
+    const std::size_t length = (std::size_t{byte(at + 2)} << 8) | byte(at + 3);
+    const bool frame = marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 &&
+                       marker != 0xCC;
+    if (frame) {
+      if (length < 7 || at + 9 > file.size()) return {};
+      const std::uint64_t height = (std::uint64_t{byte(at + 5)} << 8) | byte(at + 6);
+      const std::uint64_t width = (std::uint64_t{byte(at + 7)} << 8) | byte(at + 8);
+      return {width, height};
+    }
+    at += 2 + length;
   }
+  return {};
+}
+
+// Decodes a PNG held in memory with libpng's simplified API: libpng's errors come back as a
+// return value and image.message (the API catches its own longjmp), never through our frames.
+// VTK 9.1's vtkPNGReader does not survive libpng errors (it segfaults after "Invalid IHDR data"
+// or "Not enough image data").
+Image decodePng(const std::filesystem::path& path, const std::string& file) {
+  png_image png;
+  std::memset(&png, 0, sizeof png);
+  png.version = PNG_IMAGE_VERSION;
+  // Frees libpng's state on every way out (png_image_free is a no-op once finish_read freed it).
+  const std::unique_ptr<png_image, void (*)(png_imagep)> guard(&png, png_image_free);
+  if (!png_image_begin_read_from_memory(&png, file.data(), file.size())) {
+    throw ImageError(path, std::string("damaged PNG: ") + png.message);
+  }
+  const bool sixteen = (png.format & PNG_FORMAT_FLAG_LINEAR) != 0;
+  // The file's own channels, palette expanded; 16-bit files as 16-bit linear samples, which for
+  // a file without gAMA (linear by the PNG default for 16 bits) are the stored values unchanged.
+  png.format &= PNG_FORMAT_FLAG_ALPHA | PNG_FORMAT_FLAG_COLOR | PNG_FORMAT_FLAG_LINEAR;
+  const int channels = static_cast<int>(PNG_IMAGE_SAMPLE_CHANNELS(png.format));
+  if (channels < 1 || channels > 4) {
+    throw ImageError(path, std::to_string(channels) + " channels per pixel, expected 1-4");
+  }
+  Image image(static_cast<int>(png.width), static_cast<int>(png.height), channels);
+  const auto stride = static_cast<png_int_32>(png.width) * channels;  // in samples
+  bool ok = false;
+  if (!sixteen) {
+    ok = png_image_finish_read(&png, nullptr, image.pixels.data(), stride, nullptr) != 0;
+  } else {
+    std::vector<std::uint16_t> wide(image.pixels.size());
+    ok = png_image_finish_read(&png, nullptr, wide.data(), stride, nullptr) != 0;
+    const bool alpha = (png.format & PNG_FORMAT_FLAG_ALPHA) != 0;
+    for (std::size_t p = 0; ok && p < wide.size(); p += channels) {
+      // Linear output with alpha comes premultiplied: undo it to keep the file's colours.
+      const unsigned a = alpha ? wide[p + channels - 1] : 65535u;
+      for (int c = 0; c < channels; ++c) {
+        unsigned v = wide[p + c];
+        if (alpha && c < channels - 1) v = a == 0 ? 0u : std::min(65535u, (v * 65535u + a / 2) / a);
+        image.pixels[p + c] = static_cast<std::uint8_t>((v * 255u + 32767u) / 65535u);
+      }
+    }
+  }
+  if (!ok) throw ImageError(path, std::string("damaged PNG: ") + png.message);
+  return image;
+}
+
+// Decodes a JPEG file with VTK's reader, which catches libjpeg's errors itself.
+Image decodeJpeg(const std::filesystem::path& path) {
+  vtkNew<vtkJPEGReader> reader;
   vtkNew<MessageCollector> messages;
   reader->AddObserver(vtkCommand::ErrorEvent, messages);
   reader->AddObserver(vtkCommand::WarningEvent, messages);
@@ -180,10 +252,9 @@ Image readImage(const std::filesystem::path& path) {
   if (channels < 1 || channels > 4) {
     throw ImageError(path, std::to_string(channels) + " channels per pixel, expected 1-4");
   }
-  const int type = scalars->GetDataType();
-  if (type != VTK_UNSIGNED_CHAR && type != VTK_UNSIGNED_SHORT) {
+  if (scalars->GetDataType() != VTK_UNSIGNED_CHAR) {
     throw ImageError(path, std::string("sample type ") + scalars->GetDataTypeAsString() +
-                               ", expected 8- or 16-bit unsigned");
+                               ", expected 8-bit unsigned");
   }
 
   Image image(dims[0], dims[1], channels);
@@ -192,18 +263,45 @@ Image readImage(const std::filesystem::path& path) {
     // VTK's row 0 is the bottom of the picture; ours is the top.
     std::uint8_t* dst = image.at(0, dims[1] - 1 - yVtk);
     const std::size_t first = static_cast<std::size_t>(yVtk) * rowValues;
-    if (type == VTK_UNSIGNED_CHAR) {
-      const auto* src = static_cast<const std::uint8_t*>(scalars->GetVoidPointer(0)) + first;
-      std::memcpy(dst, src, rowValues);
-    } else {
-      const auto* src = static_cast<const std::uint16_t*>(scalars->GetVoidPointer(0)) + first;
-      for (std::size_t i = 0; i < rowValues; ++i) {
-        dst[i] = static_cast<std::uint8_t>((static_cast<unsigned>(src[i]) * 255u + 32767u) /
-                                           65535u);
-      }
-    }
+    std::memcpy(dst, static_cast<const std::uint8_t*>(scalars->GetVoidPointer(0)) + first,
+                rowValues);
   }
   return image;
+}
+
+}  // namespace
+
+Image readImage(const std::filesystem::path& path, const ReadOptions& options) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw ImageError(path, "no such file");
+  if (!std::filesystem::is_regular_file(path, ec)) throw ImageError(path, "not a regular file");
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) throw ImageError(path, "cannot open the file for reading");
+  }
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (ec) throw ImageError(path, "cannot get the file size: " + ec.message());
+  if (bytes == 0) throw ImageError(path, "empty file (0 bytes), no image in it");
+
+  const std::string contents = fileContents(path);
+  if (contents.compare(0, kPngSignature.size(), kPngSignature) == 0) {
+    // The chunk walk gives clearer messages for a truncated or corrupted file than libpng's.
+    if (const std::string why = pngStructureProblem(contents); !why.empty()) {
+      throw ImageError(path, "damaged PNG: " + why);
+    }
+    // IHDR is the first chunk (checked above): width at byte 16, height at byte 20.
+    checkPixelLimit(path, "PNG", {bigEndian32(contents, 16), bigEndian32(contents, 20)},
+                    options.maxPixels);
+    return decodePng(path, contents);
+  }
+  if (contents.size() >= 3 && static_cast<unsigned char>(contents[0]) == 0xFF &&
+      static_cast<unsigned char>(contents[1]) == 0xD8 &&
+      static_cast<unsigned char>(contents[2]) == 0xFF) {
+    checkPixelLimit(path, "JPEG", jpegFrameSize(contents), options.maxPixels);
+    return decodeJpeg(path);
+  }
+  throw ImageError(path, "not an image: neither PNG nor JPEG (" + std::to_string(bytes) +
+                             " bytes, no PNG or JPEG signature at the start)");
 }
 
 void writePng(const Image& image, const std::filesystem::path& path) {

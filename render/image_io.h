@@ -1,5 +1,5 @@
-// 8-bit raster images and their files: PNG and JPEG in (through VTK's readers, no GL context
-// needed), PNG out. Row 0 is the TOP row, as in the file; VTK's bottom-up order stays inside
+// 8-bit raster images and their files: PNG in through libpng's simplified API, JPEG in through
+// VTK's reader (no GL context needed), PNG out through VTK. Row 0 is the TOP row, as in the file; VTK's bottom-up order stays inside
 // image_io.cpp.
 #pragma once
 
@@ -44,10 +44,20 @@ class ImageError : public std::runtime_error {
   std::filesystem::path path_;
 };
 
+// The most pixels readImage decodes unless told otherwise: 2^28 (16384 x 16384), 768 MiB as RGB.
+inline constexpr std::uint64_t kDefaultMaxPixels = std::uint64_t{1} << 28;
+
+struct ReadOptions {
+  // Width x height read from the PNG IHDR / JPEG SOFn header is checked against this before any
+  // pixel is decoded or allocated.
+  std::uint64_t maxPixels = kDefaultMaxPixels;
+};
+
 // Reads a PNG or JPEG (the format from the file's contents, not its name). 16-bit PNG samples are
-// scaled to 8 bits; the file's channel count is kept (1-4). Throws ImageError when the file is
-// missing or unreadable, is not a PNG/JPEG, is damaged, or has no pixels.
-Image readImage(const std::filesystem::path& path);
+// scaled to 8 bits ((v * 255 + 32767) / 65535); palette and tRNS PNGs are expanded to RGB(A); the
+// file's channel count is kept (1-4). Throws ImageError when the file is missing or unreadable,
+// is not a PNG/JPEG, is damaged, has no pixels, or holds more than options.maxPixels pixels.
+Image readImage(const std::filesystem::path& path, const ReadOptions& options = {});
 
 // Writes a PNG atomically: to "<path>.tmp" first, then renamed over `path`, so a reader never
 // sees a half-written file. Throws ImageError for an empty or inconsistent image (pixels.size()

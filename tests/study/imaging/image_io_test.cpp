@@ -9,17 +9,20 @@
 #include <vtkUnsignedCharArray.h>
 
 #include <unistd.h>
+#include <zlib.h>
 
 #include <array>
 #include <functional>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace {
 
 namespace fs = std::filesystem;
 using drumseg::render::Image;
 using drumseg::render::ImageError;
+using drumseg::render::ReadOptions;
 using drumseg::render::readImage;
 using drumseg::render::writePng;
 
@@ -51,6 +54,34 @@ const std::array<unsigned char, 81> kTinyPng = {
     0xcf, 0xc0, 0xc0, 0x00, 0xc4, 0x5c, 0x22, 0x72, 0x1a, 0x46, 0x36, 0x20, 0x36, 0x10, 0x00,
     0x00, 0x35, 0xd5, 0x06, 0xcd, 0xbc, 0x62, 0xea, 0x28, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45,
     0x4e, 0x44, 0xae, 0x42, 0x60, 0x82};
+
+std::string be32(std::uint32_t v) {
+  return {static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8),
+          static_cast<char>(v)};
+}
+
+std::string pngChunk(const std::string& type, const std::string& data) {
+  const std::string body = type + data;
+  const auto crc = static_cast<std::uint32_t>(
+      crc32(0, reinterpret_cast<const Bytef*>(body.data()), static_cast<uInt>(body.size())));
+  return be32(static_cast<std::uint32_t>(data.size())) + body + be32(crc);
+}
+
+// A PNG whose chunks and CRCs are all valid: IHDR (width, height, bit depth, colour type), one
+// IDAT holding zlib.compress(raw) (raw = filter byte + samples per row), IEND. Extra chunks
+// (PLTE, tRNS) go between IHDR and IDAT.
+std::string pngFile(std::uint32_t width, std::uint32_t height, int bitDepth, int colourType,
+                    const std::string& raw, const std::string& extraChunks = "") {
+  std::string ihdr = be32(width) + be32(height);
+  ihdr += {static_cast<char>(bitDepth), static_cast<char>(colourType), 0, 0, 0};
+  uLongf size = compressBound(static_cast<uLong>(raw.size()));
+  std::string packed(size, '\0');
+  compress(reinterpret_cast<Bytef*>(packed.data()), &size,
+           reinterpret_cast<const Bytef*>(raw.data()), static_cast<uLong>(raw.size()));
+  packed.resize(size);
+  return "\x89PNG\r\n\x1a\n" + pngChunk("IHDR", ihdr) + extraChunks + pngChunk("IDAT", packed) +
+         pngChunk("IEND", "");
+}
 
 std::string tinyPngBytes() { return std::string(kTinyPng.begin(), kTinyPng.end()); }
 
@@ -171,6 +202,109 @@ TEST(ImageIo, TruncatedJpegIsDamaged) {
   const std::string msg = messageOf([&] { readImage(file); });
   EXPECT_NE(msg.find(file.string()), std::string::npos) << msg;
   EXPECT_NE(msg.find("damaged"), std::string::npos) << msg;
+}
+
+// Files that libpng itself rejects after the chunk walk passed: VTK's PNG reader segfaulted on
+// each of them (rc 139 after "libpng error: Invalid IHDR data" / "Not enough image data").
+TEST(ImageIo, PngThatLibpngRejectsIsAnErrorNotACrash) {
+  const std::string zeros = std::string(1000, '\0');
+  const ReadOptions noLimit{std::uint64_t{1} << 40};
+  struct Case {
+    std::string name, bytes, reason;
+  };
+  const std::vector<Case> cases = {
+      {"wide_1000001.png", pngFile(1000001, 10, 8, 2, zeros), "damaged PNG: Invalid IHDR data"},
+      {"wide_2p31.png", pngFile(0x7FFFFFFFu, 10, 8, 2, zeros), "damaged PNG: Invalid IHDR data"},
+      {"colour_type_5.png", pngFile(10, 10, 8, 5, zeros), "damaged PNG: Invalid IHDR data"},
+      {"short_idat.png", pngFile(2000, 2000, 8, 2, zeros), "damaged PNG: Not enough image data"},
+  };
+  for (const Case& c : cases) {
+    const fs::path file = tempDir() / c.name;
+    writeBytes(file, c.bytes);
+    EXPECT_EQ(messageOf([&] { readImage(file, noLimit); }),
+              "image '" + file.string() + "': " + c.reason);
+  }
+}
+
+TEST(ImageIo, PixelLimitIsCheckedBeforeAnythingIsAllocated) {
+  const fs::path png = tempDir() / "huge.png";
+  writeBytes(png, pngFile(100000, 100000, 8, 2, std::string(1000, '\0')));
+  EXPECT_EQ(messageOf([&] { readImage(png); }),
+            "image '" + png.string() + "': PNG of 100000x100000 px = 10000000000 pixels, over "
+            "the limit of 268435456 pixels (2^28); if the picture is really that large, raise "
+            "the limit with drumseg photo --max-pixels N");
+  // A JPEG header (SOI, APP0, SOF0 of 60000x60000, EOI): the size is read from SOF0.
+  const fs::path jpg = tempDir() / "huge.jpg";
+  writeBytes(jpg, std::string("\xFF\xD8\xFF\xE0\x00\x10JFIF\x00\x01\x01\x00\x00\x01\x00\x01"
+                              "\x00\x00\xFF\xC0\x00\x0B\x08\xEA\x60\xEA\x60\x01\x01\x11\x00"
+                              "\xFF\xD9",
+                              35));
+  EXPECT_EQ(messageOf([&] { readImage(jpg); }),
+            "image '" + jpg.string() + "': JPEG of 60000x60000 px = 3600000000 pixels, over the "
+            "limit of 268435456 pixels (2^28); if the picture is really that large, raise the "
+            "limit with drumseg photo --max-pixels N");
+  // The limit is inclusive and can be lowered or raised.
+  const fs::path tiny = tempDir() / "limit.png";
+  writeBytes(tiny, tinyPngBytes());
+  EXPECT_EQ(messageOf([&] { readImage(tiny, ReadOptions{5}); }),
+            "image '" + tiny.string() + "': PNG of 2x3 px = 6 pixels, over the limit of 5 "
+            "pixels; if the picture is really that large, raise the limit with drumseg photo "
+            "--max-pixels N");
+  EXPECT_EQ(readImage(tiny, ReadOptions{6}).width, 2);
+  const fs::path jpeg = tempDir() / "limit.jpg";
+  writeBytes(jpeg, jpegBytes());
+  EXPECT_NE(messageOf([&] { readImage(jpeg, ReadOptions{64 * 48 - 1}); })
+                .find("JPEG of 64x48 px = 3072 pixels, over the limit of 3071 pixels"),
+            std::string::npos);
+  EXPECT_EQ(readImage(jpeg, ReadOptions{64 * 48}).height, 48);
+}
+
+// 16-bit samples become (v * 255 + 32767) / 65535, no gamma applied; with alpha the colour is
+// the file's (not premultiplied); palettes and tRNS expand to RGB(A).
+TEST(ImageIo, SixteenBitPalettedAndGrayPngsKeepTheirSamples) {
+  auto be16 = [](unsigned v) {
+    return std::string{static_cast<char>(v >> 8), static_cast<char>(v & 0xFF)};
+  };
+  const unsigned rgb[6] = {0, 65535, 2570, 32768, 128, 40000};
+  std::string raw(1, '\0');
+  for (unsigned v : rgb) raw += be16(v);
+  const fs::path rgb16 = tempDir() / "rgb16.png";
+  writeBytes(rgb16, pngFile(2, 1, 16, 2, raw));
+  Image image = readImage(rgb16);
+  ASSERT_EQ(image.channels, 3);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(image.pixels[i], (rgb[i] * 255 + 32767) / 65535) << "sample " << i;
+  }
+
+  const fs::path ga16 = tempDir() / "ga16.png";  // gray 40000 at alpha 65535 and 32768
+  writeBytes(ga16, pngFile(2, 1, 16, 4, std::string(1, '\0') + be16(40000) + be16(65535) +
+                                            be16(40000) + be16(32768)));
+  image = readImage(ga16);
+  ASSERT_EQ(image.channels, 2);
+  EXPECT_EQ(image.pixels[0], 156);  // (40000 * 255 + 32767) / 65535
+  EXPECT_EQ(image.pixels[1], 255);
+  EXPECT_NEAR(image.pixels[2], 156, 1);
+  EXPECT_EQ(image.pixels[3], 128);
+
+  // 2-colour palette with tRNS on entry 1, 1 bit per pixel: pixels 0, 1, 1, 0.
+  const fs::path pal = tempDir() / "palette.png";
+  writeBytes(pal, pngFile(4, 1, 1, 3, std::string("\0\x60", 2),
+                          pngChunk("PLTE", std::string("\x0A\x14\x1E\xC8\x64\x32", 6)) +
+                              pngChunk("tRNS", std::string("\xFF\x80", 2))));
+  image = readImage(pal);
+  ASSERT_EQ(image.channels, 4);
+  EXPECT_EQ(image.at(0, 0)[0], 10);
+  EXPECT_EQ(image.at(0, 0)[3], 255);
+  EXPECT_EQ(image.at(1, 0)[0], 200);
+  EXPECT_EQ(image.at(1, 0)[2], 50);
+  EXPECT_EQ(image.at(1, 0)[3], 128);
+  EXPECT_EQ(image.at(3, 0)[1], 20);
+
+  const fs::path gray = tempDir() / "gray.png";  // 8-bit gray, 3x2, rows top first
+  writeBytes(gray, pngFile(3, 2, 8, 0, std::string("\0\x01\x02\x03\0\xFA\xFB\xFC", 8)));
+  image = readImage(gray);
+  ASSERT_EQ(image.channels, 1);
+  EXPECT_EQ(image.pixels, (std::vector<std::uint8_t>{1, 2, 3, 250, 251, 252}));
 }
 
 TEST(ImageIo, WritePngRefusesInconsistentImages) {
