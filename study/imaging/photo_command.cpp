@@ -39,21 +39,47 @@ double parseNumber(const std::string& option, const std::string& text) {
   return v;
 }
 
-int parseInt(const std::string& option, const std::string& text, int lo, int hi) {
-  const double v = parseNumber(option, text);
-  if (v != std::floor(v) || v < lo || v > hi) {
-    throw std::invalid_argument(option + ": " + text + " must be a whole number in [" +
-                                std::to_string(lo) + ", " + std::to_string(hi) + "]");
+// The allowed values of one number: [lo, hi], (lo, hi] when lowOpen, whole numbers only when
+// whole.
+struct Range {
+  double lo, hi;
+  bool lowOpen = false;
+  bool whole = false;
+  std::string unit;
+  std::string text() const {
+    auto bound = [&](double v) { return whole ? std::to_string(std::llround(v)) : fmt(v); };
+    return std::string(whole ? "a whole number" : "a number") + (unit.empty() ? "" : " of ") +
+           unit + " in " + (lowOpen ? "(" : "[") + bound(lo) + ", " + bound(hi) + "]";
   }
-  return static_cast<int>(v);
+  bool holds(double v) const {
+    return (lowOpen ? v > lo : v >= lo) && v <= hi && (!whole || v == std::floor(v));
+  }
+};
+
+// `name` is the item of a list option ("x" of --calibrate x,y), or "" for a single value.
+double parseInRange(const std::string& option, const std::string& text, const Range& range,
+                    const std::string& name = "") {
+  const double v = parseNumber(option, text);
+  if (!range.holds(v)) {
+    throw std::invalid_argument(option + ": " + (name.empty() ? "" : name + " = ") + text +
+                                " must be " + range.text());
+  }
+  return v;
 }
 
-std::vector<double> parseList(const std::string& option, const std::string& text,
-                              std::size_t minCount, std::size_t maxCount) {
-  std::vector<double> out;
+int parseInt(const std::string& option, const std::string& text, int lo, int hi) {
+  return static_cast<int>(parseInRange(option, text, {double(lo), double(hi), false, true, ""}));
+}
+
+// Pixel positions and sizes: up to 10^6 px, which also keeps sums like x + size in int.
+constexpr double kMaxPixelCoordinate = 1e6;
+
+// The comma-separated items of a list option, minCount to maxCount of them.
+std::vector<std::string> listItems(const std::string& option, const std::string& text,
+                                   std::size_t minCount, std::size_t maxCount) {
+  std::vector<std::string> out;
   std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) out.push_back(parseNumber(option, item));
+  for (std::string item; std::getline(ss, item, ',');) out.push_back(item);
   if (out.size() < minCount || out.size() > maxCount) {
     throw std::invalid_argument(option + ": '" + text + "' needs " + std::to_string(minCount) +
                                 (minCount == maxCount ? "" : "-" + std::to_string(maxCount)) +
@@ -84,12 +110,25 @@ struct Arguments {
   int maxArea = 0;
   std::optional<std::array<int, 3>> calibrate;
   ImageMixingOptions mixing;
+  render::ReadOptions read;
   fs::path out = ".";
   bool help = false;
 };
 
+// The mixing grid holds (2 R / cell)^2 cells: at most kMaxCellsAcross across the drum.
+constexpr double kMaxCellsAcross = 4096;
+void checkCellSize(double cell_m, double drumRadius_m, bool given) {
+  const double lo = 2.0 * drumRadius_m / kMaxCellsAcross, hi = 2.0 * drumRadius_m;
+  if (cell_m >= lo && cell_m <= hi) return;
+  throw std::invalid_argument(
+      std::string(given ? "--cell-size-m: " : "--cell-size-m (default): ") + fmt(cell_m) +
+      " m must be in [" + fmt(lo) + ", " + fmt(hi) + "] m for the " + fmt(2 * drumRadius_m) +
+      " m drum of --drum-radius-m (1 to " + fmt(kMaxCellsAcross) + " cells across it)");
+}
+
 Arguments parse(const std::vector<std::string>& args) {
   Arguments a;
+  bool cellSizeGiven = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];
     if (arg == "-h" || arg == "--help") {
@@ -109,11 +148,14 @@ Arguments parse(const std::vector<std::string>& args) {
       value = args[++i];
     }
     if (key == "--drum") {
-      const auto v = parseList(key, value, 3, 3);
-      a.drum = DrumCircle{v[0], v[1], v[2]};
+      const auto items = listItems(key, value, 3, 3);
+      const Range position{0, kMaxPixelCoordinate, false, false, "px"};
+      const Range radius{0, kMaxPixelCoordinate, true, false, "px"};
+      a.drum = DrumCircle{parseInRange(key, items[0], position, "cx"),
+                          parseInRange(key, items[1], position, "cy"),
+                          parseInRange(key, items[2], radius, "r")};
     } else if (key == "--drum-radius-m") {
-      a.drumRadius_m = parseNumber(key, value);
-      if (!(a.drumRadius_m > 0)) throw std::invalid_argument(key + ": " + value + " must be > 0");
+      a.drumRadius_m = parseInRange(key, value, {0, 100, true, false, "m"});
     } else if (key == "--threshold") {
       a.threshold = parseInt(key, value, 1, 255);
     } else if (key == "--big-area") {
@@ -123,28 +165,25 @@ Arguments parse(const std::vector<std::string>& args) {
     } else if (key == "--max-area") {
       a.maxArea = parseInt(key, value, 0, 100000000);
     } else if (key == "--calibrate") {
-      const auto v = parseList(key, value, 2, 3);
-      for (double x : v) {
-        if (x != std::floor(x) || x < 0) {
-          throw std::invalid_argument(key + ": '" + value + "' needs whole pixel numbers >= 0");
-        }
-      }
-      a.calibrate = std::array<int, 3>{static_cast<int>(v[0]), static_cast<int>(v[1]),
-                                       v.size() == 3 ? static_cast<int>(v[2]) : 150};
+      const auto items = listItems(key, value, 2, 3);
+      const Range corner{0, kMaxPixelCoordinate, false, true, "px"};
+      // calibrateSpots needs a window of 16 px or more.
+      const Range size{16, kMaxPixelCoordinate, false, true, "px"};
+      a.calibrate = std::array<int, 3>{
+          static_cast<int>(parseInRange(key, items[0], corner, "x")),
+          static_cast<int>(parseInRange(key, items[1], corner, "y")),
+          items.size() == 3 ? static_cast<int>(parseInRange(key, items[2], size, "size")) : 150};
     } else if (key == "--cell-size-m") {
-      a.mixing.grid.cellSize_m = parseNumber(key, value);
-      if (!(a.mixing.grid.cellSize_m > 0)) {
-        throw std::invalid_argument(key + ": " + value + " must be > 0");
-      }
+      a.mixing.grid.cellSize_m = parseInRange(key, value, {0, 100, true, false, "m"});
+      cellSizeGiven = true;
     } else if (key == "--min-occupancy") {
-      a.mixing.grid.minOccupancy = parseNumber(key, value);
-      if (!(a.mixing.grid.minOccupancy >= 0)) {
-        throw std::invalid_argument(key + ": " + value + " must be >= 0");
-      }
+      a.mixing.grid.minOccupancy = parseInRange(key, value, {0, 1e9, false, false, ""});
     } else if (key == "--d-big-m" || key == "--d-small-m") {
-      const double d = parseNumber(key, value);
-      if (!(d > 0)) throw std::invalid_argument(key + ": " + value + " must be > 0");
+      const double d = parseInRange(key, value, {0, 1, true, false, "m"});
       (key == "--d-big-m" ? a.mixing.bigDiameter_m : a.mixing.smallDiameter_m) = d;
+    } else if (key == "--max-pixels") {
+      a.read.maxPixels = static_cast<std::uint64_t>(
+          parseInRange(key, value, {1, 1099511627776.0, false, true, "pixels"}));  // 2^40
     } else if (key == "--out") {
       a.out = value;
     } else {
@@ -152,6 +191,7 @@ Arguments parse(const std::vector<std::string>& args) {
     }
   }
   a.mixing.drumRadius_m = a.drumRadius_m;
+  checkCellSize(a.mixing.grid.cellSize_m, a.drumRadius_m, cellSizeGiven);
   if (!a.help && a.images.empty()) {
     throw std::invalid_argument("drumseg photo: no IMAGE given (see drumseg photo --help)");
   }
@@ -188,6 +228,8 @@ std::string photoUsage() {
          "  --min-occupancy N     cells with fewer equivalent small beads are skipped (10)\n"
          "  --d-big-m D           diameter a detected big bead counts with (1.8e-3)\n"
          "  --d-small-m D         ... small bead, also the equivalent-bead reference (0.85e-3)\n"
+         "  --max-pixels N        refuse images of more than N pixels (default 2^28 =\n"
+         "                        268435456), read from the file's header before decoding\n"
          "  --out DIR             output folder (default .)\n";
 }
 
@@ -216,7 +258,7 @@ int photoCommand(const std::vector<std::string>& args) {
   int firstWidth = -1, firstHeight = -1;
   fs::path firstImage;
   for (const fs::path& file : a.images) {
-    const render::Image image = render::readImage(file);
+    const render::Image image = render::readImage(file, a.read);
     if (image.empty()) throw render::ImageError(file, "the image has no pixels");
     if (firstWidth < 0) {
       firstWidth = image.width;

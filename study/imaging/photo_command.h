@@ -3,7 +3,7 @@
 //   drumseg photo IMAGE... [--drum cx,cy,r_px] [--drum-radius-m 0.1] [--threshold G]
 //                 [--big-area A] [--small-area A] [--max-area A] [--calibrate x,y[,size]]
 //                 [--cell-size-m 0.01] [--min-occupancy 10] [--d-big-m 1.8e-3]
-//                 [--d-small-m 0.85e-3] [--out DIR]
+//                 [--d-small-m 0.85e-3] [--max-pixels 268435456] [--out DIR]
 //
 // For each IMAGE (PNG or JPEG) it writes into DIR (default: the current folder):
 //   <stem>_detections.csv  x_px,y_px,class,area_px,peak_gray (class big|small)
@@ -15,7 +15,9 @@
 // Without --drum the drum is found from its rim (imaging::detectDrum). With --calibrate the
 // brightness threshold and area boundaries come from that window of each image
 // (imaging::calibrateSpots); --threshold, --big-area, --small-area given as well win over the
-// calibrated values. Several images share one --drum only if they have the same size.
+// calibrated values. Several images share one --drum only if they have the same size. Every
+// number is checked against its allowed range (named in the message) before it is used; images
+// of more than --max-pixels pixels (default 2^28) are refused from their header.
 #pragma once
 
 #include <string>

@@ -169,4 +169,54 @@ TEST(PhotoCommand, ClearErrors) {
   EXPECT_EQ(imaging::photoCommand({"--help"}), 0);
 }
 
+// Every number is range-checked before use: `--calibrate 1e30,0` printed -2147483648 (a double
+// cast to int) and a cell size of 1e-12 m would ask the mixing grid for 10^22 cells.
+TEST(PhotoCommand, NumbersOutOfRangeNameTheOptionTheValueAndTheRange) {
+  const std::string img = photoFile().string();
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--calibrate", "1e30,0"},
+       "--calibrate: x = 1e30 must be a whole number of px in [0, 1000000]"},
+      {{"--calibrate", "10,-1"}, "--calibrate: y = -1 must be a whole number of px in [0, 1000000]"},
+      {{"--calibrate", "10,20,8"},
+       "--calibrate: size = 8 must be a whole number of px in [16, 1000000]"},
+      {{"--calibrate", "10,20,1e30"},
+       "--calibrate: size = 1e30 must be a whole number of px in [16, 1000000]"},
+      {{"--drum", "1e30,300,288"}, "--drum: cx = 1e30 must be a number of px in [0, 1000000]"},
+      {{"--drum", "480,300,-5"}, "--drum: r = -5 must be a number of px in (0, 1000000]"},
+      {{"--drum", "480,nan,5"}, "--drum: 'nan' is not a number"},
+      {{"--threshold", "1e30"}, "--threshold: 1e30 must be a whole number in [1, 255]"},
+      {{"--big-area", "2.5"}, "--big-area: 2.5 must be a whole number in [2, 1000000]"},
+      {{"--small-area", "-3"}, "--small-area: -3 must be a whole number in [1, 1000000]"},
+      {{"--max-area", "1e300"}, "--max-area: 1e300 must be a whole number in [0, 100000000]"},
+      {{"--drum-radius-m", "0"}, "--drum-radius-m: 0 must be a number of m in (0, 100]"},
+      {{"--d-big-m", "1e30"}, "--d-big-m: 1e30 must be a number of m in (0, 1]"},
+      {{"--min-occupancy", "-1"}, "--min-occupancy: -1 must be a number in [0, 1e+09]"},
+      {{"--max-pixels", "0"}, "--max-pixels: 0 must be a whole number of pixels in [1, "
+                              "1099511627776]"},
+      {{"--cell-size-m", "1e-12"},
+       "--cell-size-m: 1e-12 m must be in [4.8828125e-05, 0.2] m for the 0.2 m drum of "
+       "--drum-radius-m (1 to 4096 cells across it)"},
+      {{"--drum-radius-m", "1e-6"},
+       "--cell-size-m (default): 0.01 m must be in [4.8828125e-10, 2e-06] m for the 2e-06 m drum "
+       "of --drum-radius-m (1 to 4096 cells across it)"},
+  };
+  for (const auto& [options, message] : cases) {
+    std::vector<std::string> args{img};
+    args.insert(args.end(), options.begin(), options.end());
+    EXPECT_EQ(errorOf(args), message) << options[0] << " " << options[1];
+  }
+}
+
+// --max-pixels lowers (or raises) readImage's limit of 2^28 pixels.
+TEST(PhotoCommand, MaxPixelsIsPassedToTheReader) {
+  const std::string img = photoFile().string();
+  EXPECT_EQ(errorOf({img, "--max-pixels", "576000", "--drum", "480,300,288", "--out",
+                     (scratch() / "mp").string()}),
+            "(nothing thrown)");
+  EXPECT_EQ(errorOf({img, "--max-pixels", "575999", "--drum", "480,300,288"}),
+            "image '" + img + "': PNG of 960x600 px = 576000 pixels, over the limit of 575999 "
+            "pixels; if the picture is really that large, raise the limit with drumseg photo "
+            "--max-pixels N");
+}
+
 }  // namespace
