@@ -13,6 +13,7 @@
 #include "study/imaging/photo_command.h"
 #include "study/plan.h"
 #include "study/runner.h"
+#include "study/submit.h"
 
 namespace {
 
@@ -97,6 +98,10 @@ int cmdKeys(const Args&) {
 const Command kCommands[] = {
     {"plan", "plan STUDY.yaml [--out DIR] [--calibrate|--no-calibrate]",
      "validate a study, write its run specs and DIR/study.mk, print the estimated cost", cmdPlan},
+    {"submit", "submit STUDY.yaml --slurm [--out DIR] [--partition P] [--account A] [--time HH:MM:SS] "
+               "[--cpus-per-task N] [--mem M] [--max-parallel K] [--dry-run]",
+     "submit the study's unfinished runs to Slurm as a job array, beds before and figures after",
+     submitCommand},
     {"bed", "bed DIR/beds/<bedId>.yaml", "fill and settle one bed (called by study.mk)", cmdBed},
     {"run", "run DIR/runs/<id>/params.yaml", "run or resume one run (called by study.mk)", cmdRun},
     {"status", "status STUDY.yaml [--out DIR]", "table of runs: pending, running (%, ETA), done, failed", cmdStatus},
