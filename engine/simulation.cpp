@@ -33,6 +33,7 @@
 #include <cstring>
 #include <limits>
 #include <numbers>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -1436,6 +1437,116 @@ std::vector<double> physicsFingerprint(const SimParams& p) {
           p.integration.maxOverlapFraction};
 }
 
+// What restore() checks beyond the sizes: a checkpoint is written only from a healthy state,
+// so every value is finite, every bead is inside the drum with a radius in (0, R), the ids are
+// a permutation and a neighbour list is the one the engine's own rebuild could have made
+// (its grid from the radii, slabs covering the particles, each entry a later particle of the
+// same or the next slab). A crafted or damaged file that passes the checksum of its container
+// then still cannot make the step index outside its arrays.
+[[noreturn]] void badCheckpoint(const std::string& why) { throw std::invalid_argument("checkpoint: " + why); }
+
+void requireFinite(const char* what, std::span<const double> v) {
+  for (std::size_t k = 0; k < v.size(); ++k)
+    if (!std::isfinite(v[k])) badCheckpoint(std::string(what) + "[" + std::to_string(k) + "] is not finite");
+}
+
+struct RestoredParticles {
+  const std::vector<double>& pr;   // x y z r per particle
+  const std::vector<double>& vel;  // 3 per particle
+  const std::vector<double>& frc;  // 3 per particle
+  std::size_t np;
+};
+
+// Mass and inertia as addParticle computes them (the same expressions, so the same bits), and a
+// next step that keeps the bead within the drum's diameter of where it is: a state that moves a
+// bead across the drum in one step could not have been written by a healthy run.
+template <typename VM>
+void checkDynamics(const RestoredParticles& p, const SimParams& params, const VM& mass, const VM& invMass,
+                   const VM& invInertia) {
+  const double dt = params.integration.dt_s, reach = 2.0 * params.drum.radius_m;
+  for (std::size_t i = 0; i < p.np; ++i) {
+    const double r = p.pr[4 * i + 3];
+    const double m = params.material.density_kgpm3 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    if (mass[i] != m || invMass[i] != 1.0 / m || invInertia[i] != 1.0 / (0.4 * m * r * r))
+      badCheckpoint("particle " + std::to_string(i) + ": mass or inertia does not follow from its radius " + fmt(r) +
+                    " m and the density");
+    const double* v = &p.vel[3 * i];
+    const double* f = &p.frc[3 * i];
+    const double speed = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    const double kick = 0.5 * dt * std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]) * invMass[i];
+    if (!((speed + kick) * dt <= reach))
+      badCheckpoint("particle " + std::to_string(i) + ": speed " + fmt(speed + kick) + " m/s crosses the drum (" +
+                    fmt(reach) + " m) in one step of " + fmt(dt) + " s");
+  }
+}
+
+void checkParticles(const RestoredParticles& p, const SimParams& params, const std::vector<Species>& species,
+                    const std::vector<std::int32_t>& idOf) {
+  const double R = params.drum.radius_m, halfL = 0.5 * params.drum.length_m;
+  std::vector<std::uint8_t> seen(p.np, 0);
+  for (std::size_t i = 0; i < p.np; ++i) {
+    const double x = p.pr[4 * i], y = p.pr[4 * i + 1], z = p.pr[4 * i + 2], r = p.pr[4 * i + 3];
+    if (!(r > 0.0) || !(r < R))
+      badCheckpoint("particle " + std::to_string(i) + ": radius " + fmt(r) + " m outside (0, " + fmt(R) + ")");
+    // The engine's escape test: a healthy state has every centre in the drum.
+    if (x * x + y * y > R * R || std::abs(z) > halfL)
+      badCheckpoint("particle " + std::to_string(i) + " at (" + fmt(x) + ", " + fmt(y) + ", " + fmt(z) +
+                    ") is outside the drum (radius " + fmt(R) + " m, |z| <= " + fmt(halfL) + " m)");
+    if (species[i] != Species::Big && species[i] != Species::Small)
+      badCheckpoint("particle " + std::to_string(i) + ": species " +
+                    std::to_string(static_cast<int>(species[i])) + " is neither 0 (big) nor 1 (small)");
+    const std::int32_t id = idOf[i];
+    if (id < 0 || static_cast<std::size_t>(id) >= p.np || seen[id]++)
+      badCheckpoint("the particle ids are not a permutation of 0.." + std::to_string(p.np - 1) + " (id " +
+                    std::to_string(id) + " at index " + std::to_string(i) + ")");
+  }
+}
+
+// offsets: n + 1 non-decreasing from 0 to entries.
+template <typename V>
+void checkOffsets(const V& offsets, std::size_t entries) {
+  if (offsets.empty() || offsets[0] != 0 || static_cast<std::size_t>(offsets.back()) != entries)
+    badCheckpoint("neighbour offsets do not run from 0 to the " + std::to_string(entries) + " entries");
+  for (std::size_t k = 1; k < offsets.size(); ++k)
+    if (offsets[k] < offsets[k - 1]) badCheckpoint("neighbour offsets decrease at " + std::to_string(k));
+}
+
+template <typename VO, typename VN>
+void checkList(const RestoredParticles& p, const SimParams& params, int gridNx,
+               const std::vector<std::int32_t>& slabBegin, const VO& nbrOffset, const VN& nbr) {
+  double rMax = 0.0;
+  for (std::size_t i = 0; i < p.np; ++i) rMax = std::max(rMax, p.pr[4 * i + 3]);
+  const int grid = std::max(1, static_cast<int>(2.0 * params.drum.radius_m / (2.0 * rMax + params.integration.skin_m)));
+  if (gridNx != grid)
+    badCheckpoint("neighbour grid of " + std::to_string(gridNx) + " slabs, the radii give " + std::to_string(grid));
+  checkOffsets(nbrOffset, nbr.size());
+  if (slabBegin.front() != 0 || static_cast<std::size_t>(slabBegin.back()) != p.np)
+    badCheckpoint("the slabs do not cover the " + std::to_string(p.np) + " particles");
+  for (int s = 0; s < gridNx; ++s)
+    if (slabBegin[s + 1] < slabBegin[s]) badCheckpoint("slab " + std::to_string(s + 1) + " begins before slab " + std::to_string(s));
+  for (int s = 0; s < gridNx; ++s) {
+    // The colouring lets slab s's pairs touch slabs s and s + 1 only.
+    const std::int32_t reach = slabBegin[std::min(s + 2, gridNx)];
+    for (std::int32_t i = slabBegin[s]; i < slabBegin[s + 1]; ++i)
+      for (std::int32_t k = nbrOffset[i]; k < nbrOffset[i + 1]; ++k)
+        if (nbr[k] <= i || nbr[k] >= reach)
+          badCheckpoint("neighbour entry " + std::to_string(k) + " of particle " + std::to_string(i) + " (slab " +
+                        std::to_string(s) + ") names particle " + std::to_string(nbr[k]) + ", outside (" +
+                        std::to_string(i) + ", " + std::to_string(reach) + ")");
+  }
+}
+
+// The list kept across addParticle: the rows of the first n' particles, entries below n'.
+template <typename VO, typename VN>
+void checkKeptHistory(const VO& nbrOffset, const VN& nbr) {
+  checkOffsets(nbrOffset, nbr.size());
+  const std::int64_t rows = static_cast<std::int64_t>(nbrOffset.size()) - 1;
+  for (std::size_t k = 0; k < nbr.size(); ++k)
+    if (nbr[k] < 0 || nbr[k] >= rows)
+      badCheckpoint("kept neighbour entry " + std::to_string(k) + " names particle " + std::to_string(nbr[k]) +
+                    " of " + std::to_string(rows));
+}
+
 }  // namespace
 
 // ------------------------------------------------------------------ Simulation
@@ -1637,6 +1748,23 @@ void Simulation::restore(const std::vector<std::uint8_t>& bytes) {
                          static_cast<std::size_t>(t.nbrOffset.back()) != t.nbr.size() ||
                          t.hist.size() != 3 * t.nbr.size())))
     throw std::invalid_argument("checkpoint: inconsistent sizes");
+  if (t.listValid && t.historyKept) badCheckpoint("a valid list and a kept history at once");
+  for (const auto& [what, v] : {std::pair<const char*, const std::vector<double>*>{"position/radius", &pr},
+                                {"velocity", &vel}, {"angular velocity", &omg}, {"force", &frc}, {"torque", &trq}})
+    requireFinite(what, *v);
+  requireFinite("mass", t.mass);
+  requireFinite("inverse mass", t.invMass);
+  requireFinite("inverse inertia", t.invInertia);
+  requireFinite("list reference", t.built);
+  requireFinite("wall spring", t.wallXi);
+  requireFinite("spring", t.hist);
+  requireFinite("gravity", t.gravity);
+  if (!std::isfinite(t.time_s) || !std::isfinite(t.angle_rad)) badCheckpoint("time or drum angle is not finite");
+  const RestoredParticles particles{pr, vel, frc, np};
+  checkParticles(particles, t.params, t.species, t.idOf);
+  checkDynamics(particles, t.params, t.mass, t.invMass, t.invInertia);
+  if (t.listValid) checkList(particles, t.params, t.gridNx, t.slabBegin, t.nbrOffset, t.nbr);
+  if (t.historyKept) checkKeptHistory(t.nbrOffset, t.nbr);
   t.kin.assign(kStride * np, 0.0);
   t.pack(pr, 0, 4);
   t.pack(vel, kVel, 3);
