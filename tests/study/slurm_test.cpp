@@ -1,0 +1,230 @@
+// drumseg submit --slurm without a cluster: script generation (task mapping, dependencies,
+// throttling, paths with spaces), the queue bookkeeping against squeue output, and the
+// resubmission logic with stand-in sbatch and squeue commands on PATH.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+
+#include "study/config.h"
+#include "study/runner.h"
+#include "study/slurm.h"
+#include "study/submit.h"
+#include "test_util.h"
+
+namespace drumseg::study {
+namespace {
+
+namespace fs = std::filesystem;
+namespace sl = slurm;
+using testing::readText;
+using testing::ScratchDir;
+using testing::writeText;
+
+int shell(const std::string& command) { return std::system(command.c_str()); }
+
+TEST(Slurm, ShellWordsSurviveSpacesAndQuotes) {
+  EXPECT_EQ(sl::shellWord("/a b/c"), "'/a b/c'");
+  EXPECT_EQ(sl::shellWord("it's"), "'it'\\''s'");
+  ScratchDir d("slurm_words");
+  const std::string f = d.file("echo.sh");
+  writeText(f, "printf '%s|' " + sl::shellWord("x 'y' $HOME \"z\"") + "\n");
+  const std::string out = d.file("out.txt");
+  ASSERT_EQ(shell("sh " + sl::shellWord(f) + " > " + sl::shellWord(out)), 0);
+  EXPECT_EQ(readText(out), "x 'y' $HOME \"z\"|");
+}
+
+TEST(Slurm, TimeLimitsHaveTheStatedMarginAndSbatchForms) {
+  EXPECT_EQ(sl::timeLimitFor(0), "0-00:15:00");           // the floor
+  EXPECT_EQ(sl::timeLimitFor(3600), "0-01:40:00");        // 1.5 h + 10 min
+  EXPECT_EQ(sl::timeLimitFor(2 * 86400), "3-00:10:00");   // 3 days + 10 min
+  EXPECT_EQ(sl::parseTimeLimit("01:40:00"), 6000);
+  EXPECT_EQ(sl::parseTimeLimit("90"), 5400);              // minutes
+  EXPECT_EQ(sl::parseTimeLimit("10:30"), 630);            // MM:SS
+  EXPECT_EQ(sl::parseTimeLimit("2-03"), 2 * 86400 + 3 * 3600);
+  EXPECT_EQ(sl::parseTimeLimit("3-00:10:00"), sl::parseTimeLimit("72:10:00"));
+  for (const char* bad : {"", "1h", "1:2:3:4", "-5", "1-", "10:", "a-01:00"}) EXPECT_EQ(sl::parseTimeLimit(bad), -1) << bad;
+}
+
+sl::ScriptPaths paths(const fs::path& root) {
+  return {root / "bin dir" / "drumseg", root / "out dir", root / "my study.yaml", "ci"};
+}
+
+TEST(Slurm, SbatchArgumentsChainThrottleAndKeepPathsWhole) {
+  sl::Options o;
+  o.partition = "short";
+  o.cpusPerTask = 4;
+  o.maxParallel = 3;
+  const sl::ScriptPaths p = paths("/x");
+  const auto a = sl::sbatchArgs(p, o, {"runs", "afterok:41", "0-9%3", "0-01:40:00", "/x/out dir/slurm/runs.sbatch",
+                                       {"/x/out dir/slurm/runs-1.txt"}});
+  const std::vector<std::string> expected = {
+      "--parsable", "--job-name=drumseg-ci-runs", "--chdir=/x/out dir", "--cpus-per-task=4",
+      "--output=/x/out dir/slurm/logs/runs-%A_%a.out", "--partition=short", "--time=0-01:40:00", "--array=0-9%3",
+      "--requeue", "--dependency=afterok:41", "--kill-on-invalid-dep=yes", "/x/out dir/slurm/runs.sbatch",
+      "/x/out dir/slurm/runs-1.txt"};
+  EXPECT_EQ(a, expected);
+  const auto f = sl::sbatchArgs(p, o, {"figures", "", "", "", "/x/f.sbatch", {}});
+  EXPECT_EQ(std::count(f.begin(), f.end(), "--requeue"), 0);
+  EXPECT_EQ(f.back(), "/x/f.sbatch");
+  EXPECT_EQ(f[4], "--output=/x/out dir/slurm/logs/figures-%j.out");
+}
+
+// The array script run as Slurm would: task 1 gets the index file's second line, whole, and
+// the thread count as --threads and OMP_NUM_THREADS.
+TEST(Slurm, ArrayTaskRunsTheRunOnItsLineOfTheIndex) {
+  ScratchDir d("slurm_task");
+  const sl::ScriptPaths p = paths(d.path());
+  fs::create_directories(p.drumseg.parent_path());
+  writeText(p.drumseg.string(), "#!/bin/sh\nprintf '%s|' \"$@\" \"OMP=$OMP_NUM_THREADS\" > \"$(dirname \"$0\")/args\"\n");
+  fs::permissions(p.drumseg, fs::perms::owner_all);
+  const std::string script = d.file("runs.sbatch");
+  writeText(script, sl::runsScript(p, 6));
+  const std::string index = d.file("runs 1.txt");
+  writeText(index, "/o/runs/a/params.yaml\n/o d/runs/b c/params.yaml\n/o/runs/d/params.yaml\n");
+  ASSERT_EQ(shell("SLURM_ARRAY_TASK_ID=1 bash " + sl::shellWord(script) + " " + sl::shellWord(index)), 0);
+  EXPECT_EQ(readText((p.drumseg.parent_path() / "args").string()),
+            "run|/o d/runs/b c/params.yaml|--threads|6|--no-progress-bar|OMP=6|");
+  // A task past the end of the index is an error, not a run of nothing.
+  EXPECT_NE(shell("SLURM_ARRAY_TASK_ID=3 bash " + sl::shellWord(script) + " " + sl::shellWord(index) + " 2>/dev/null"), 0);
+}
+
+TEST(Slurm, SqueueLinesAndPendingRangesAreRead) {
+  const auto q = sl::parseSqueue("12_0 RUNNING\n12_[2-4,7%2] PENDING\n13 PENDING\n\n14_1 COMPLETED\n");
+  EXPECT_EQ(q.at("12_0"), "RUNNING");
+  for (const char* t : {"12_2", "12_3", "12_4", "12_7"}) EXPECT_EQ(q.at(t), "PENDING") << t;
+  EXPECT_EQ(q.count("12_5"), 0u);
+  EXPECT_EQ(q.at("13"), "PENDING");
+  EXPECT_TRUE(sl::isActiveState("RUNNING"));
+  EXPECT_TRUE(sl::isActiveState("REQUEUED"));
+  EXPECT_FALSE(sl::isActiveState("COMPLETED"));
+  EXPECT_FALSE(sl::isActiveState("CANCELLED"));
+  EXPECT_FALSE(sl::isActiveState("TIMEOUT"));
+
+  const std::vector<sl::LedgerEntry> ledger = {{"11", "beds", "-"}, {"12_0", "run", "a"}, {"12_1", "run", "b"},
+                                               {"12_2", "run", "c"}, {"13", "figures", "-"}, {"14_1", "run", "d"}};
+  const sl::ActiveJobs a = sl::activeJobs(ledger, q);
+  EXPECT_EQ(a.runJob, (std::map<std::string, std::string>{{"a", "12_0"}, {"c", "12_2"}}));  // b finished, d done
+  EXPECT_EQ(a.kindJob, (std::map<std::string, std::string>{{"figures", "13"}}));           // the beds job is gone
+  EXPECT_EQ(a.arrayJobs, (std::set<std::string>{"12"}));
+}
+
+// A study folder planned for real, with stand-in sbatch / squeue that log their arguments.
+class Resubmission : public ::testing::Test {
+ protected:
+  Resubmission() : dir_("slurm_resubmit") {
+    bin_ = dir_.path() / "bin";
+    out_ = dir_.path() / "out";
+    fs::create_directories(bin_);
+    // sbatch: log the argv, refuse --partition=nope as Slurm does, print the next job id.
+    writeText((bin_ / "sbatch").string(),
+              "#!/bin/sh\nfor a in \"$@\"; do case \"$a\" in --partition=nope) "
+              "echo 'sbatch: error: invalid partition specified: nope' >&2; "
+              "echo 'sbatch: error: Batch job submission failed: Invalid partition name specified' >&2; exit 1;; esac; done\n"
+              "n=$(cat \"$(dirname \"$0\")/next\" 2>/dev/null || echo 100)\necho $((n + 1)) > \"$(dirname \"$0\")/next\"\n"
+              "echo \"$*\" >> \"$(dirname \"$0\")/sbatch.log\"\necho \"$n\"\n");
+    writeText((bin_ / "squeue").string(), "#!/bin/sh\ncat \"$(dirname \"$0\")/queue\" 2>/dev/null\n");
+    writeText((bin_ / "scancel").string(), "#!/bin/sh\necho \"$*\" >> \"$(dirname \"$0\")/scancel.log\"\n");
+    for (const char* t : {"sbatch", "squeue", "scancel"}) fs::permissions(bin_ / t, fs::perms::owner_all);
+    study_ = (fs::path(DRUMSEG_SOURCE_DIR) / "studies" / "ci.yaml").string();
+    const char* path = std::getenv("PATH");
+    oldPath_ = path ? path : "";
+    setenv("PATH", (bin_.string() + ":" + oldPath_).c_str(), 1);
+    // A stored engine speed, so that planning measures nothing.
+    writeText((out_ / "engine_speed.txt").string(), "particle_steps_per_s_per_core 1e7\nengine_version " +
+                                                        engineVersion() + "\nmeasured test\nsource bed\nhow test\n");
+  }
+  ~Resubmission() override { setenv("PATH", oldPath_.c_str(), 1); }
+
+  int submit(std::vector<std::string> extra = {}) {
+    std::vector<std::string> args = {study_, "--slurm", "--out", out_.string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return submitCommand(args);
+  }
+  std::vector<std::string> sbatchCalls() {
+    std::vector<std::string> lines;
+    std::ifstream in(bin_ / "sbatch.log");
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+    return lines;
+  }
+  std::vector<std::string> runIds() {
+    std::vector<std::string> ids;
+    for (const auto& r : loadStudy(study_).runs) ids.push_back(r.id);
+    return ids;
+  }
+
+  ScratchDir dir_;
+  fs::path bin_, out_;
+  std::string study_, oldPath_;
+};
+
+TEST_F(Resubmission, SubmitsOnlyWhatIsUnfinishedAndNotQueued) {
+  ASSERT_EQ(submit({"--max-parallel", "2"}), 0);
+  auto calls = sbatchCalls();
+  ASSERT_EQ(calls.size(), 3u);
+  EXPECT_NE(calls[0].find("--job-name=drumseg-ci-beds"), std::string::npos) << calls[0];
+  EXPECT_NE(calls[1].find("--array=0-3%2 --requeue --dependency=afterok:100 --kill-on-invalid-dep=yes"),
+            std::string::npos) << calls[1];
+  EXPECT_NE(calls[2].find("--dependency=afterok:101 "), std::string::npos) << calls[2];
+  const auto ids = runIds();
+  EXPECT_EQ(readText((out_ / "slurm" / "runs-1.txt").string()),
+            (out_ / "runs" / ids[0] / "params.yaml").string() + "\n" + (out_ / "runs" / ids[1] / "params.yaml").string() +
+                "\n" + (out_ / "runs" / ids[2] / "params.yaml").string() + "\n" +
+                (out_ / "runs" / ids[3] / "params.yaml").string() + "\n");
+
+  // Beds settled, run 3 done, 0 running, 2 pending; run 1 left the queue unfinished (killed at
+  // its time limit): only run 1 goes again, and the figures wait for both arrays.
+  for (const auto& r : loadStudy(study_).runs) writeText(bedFilePath(out_, r.bedId).string(), "bed");
+  writeText((out_ / "runs" / ids[3] / "run.h5").string(), "done");
+  writeText((bin_ / "queue").string(), "101_0 RUNNING\n101_[2] PENDING\n102 PENDING\n");
+  ASSERT_EQ(submit(), 0);
+  calls = sbatchCalls();
+  ASSERT_EQ(calls.size(), 5u);
+  EXPECT_NE(calls[3].find("--array=0-0 --requeue /"), std::string::npos) << calls[3];  // no beds job to wait for
+  EXPECT_NE(calls[4].find("--dependency=afterok:103:101 "), std::string::npos) << calls[4];
+  EXPECT_EQ(readText((out_ / "slurm" / "runs-2.txt").string()), (out_ / "runs" / ids[1] / "params.yaml").string() + "\n");
+
+  // Everything queued already: nothing new, and no second figures job.
+  writeText((bin_ / "queue").string(), "101_0 RUNNING\n101_2 RUNNING\n103_0 RUNNING\n104 PENDING\n");
+  ASSERT_EQ(submit(), 0);
+  EXPECT_EQ(sbatchCalls().size(), 5u);
+}
+
+TEST_F(Resubmission, CompleteStudySubmitsNothing) {
+  ASSERT_EQ(submit({"--dry-run"}), 0);  // plans the folder; a dry run submits nothing
+  EXPECT_TRUE(sbatchCalls().empty());
+  // Every target of study.mk made, in dependency order (make -q then finds nothing to do).
+  for (const auto& r : loadStudy(study_).runs) writeText(bedFilePath(out_, r.bedId).string(), "bed");
+  for (const auto& id : runIds()) writeText((out_ / "runs" / id / "run.h5").string(), "run");
+  for (const auto& id : runIds()) writeText((out_ / "runs" / id / "analysis.h5").string(), "analysis");
+  writeText((out_ / "figures" / ".done").string(), "");
+  ::testing::internal::CaptureStdout();
+  ASSERT_EQ(submit(), 0);
+  const std::string said = ::testing::internal::GetCapturedStdout();
+  EXPECT_NE(said.find("drumseg submit: study 'ci' is complete (4 of 4 runs done, figures up to date): nothing submitted"),
+            std::string::npos) << said;
+  EXPECT_TRUE(sbatchCalls().empty());
+}
+
+TEST_F(Resubmission, UnknownPartitionAndMissingSbatchAreClear) {
+  try {
+    submit({"--partition", "nope"});
+    FAIL() << "no error";
+  } catch (const StudyError& e) {
+    EXPECT_NE(std::string(e.what()).find("sbatch refused the beds job: sbatch: error: invalid partition specified: nope"),
+              std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("`sinfo -s` lists them"), std::string::npos) << e.what();
+  }
+  setenv("PATH", dir_.file("nothing-here").c_str(), 1);
+  try {
+    submit();
+    FAIL() << "no error";
+  } catch (const StudyError& e) {
+    EXPECT_NE(std::string(e.what()).find("sbatch not found on PATH"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("make study STUDY="), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace drumseg::study
