@@ -1,10 +1,21 @@
 #include "study/h5.h"
 
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 
 namespace drumseg::h5 {
 namespace {
+
+std::string formatCount(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.0f", v);
+  return b;
+}
 
 // HDF5 prints its error stack on every failed call; we report errors ourselves.
 void quiet() {
@@ -15,13 +26,69 @@ void quiet() {
   (void)done;
 }
 
+// The innermost message of HDF5's error stack (what HDF5 itself found), and the stack cleared:
+// left standing, its entries are never freed.
+std::string takeErrorText() {
+  std::string text;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_UPWARD,
+      [](unsigned n, const H5E_error2_t* e, void* out) -> herr_t {
+        if (n == 0 && e->desc) *static_cast<std::string*>(out) = e->desc;
+        return 0;
+      },
+      &text);
+  H5Eclear2(H5E_DEFAULT);
+  return text;
+}
+
+[[noreturn]] void fail(const std::string& what) {
+  const std::string hdf5 = takeErrorText();
+  throw Error("HDF5: " + what + (hdf5.empty() ? std::string() : " (" + hdf5 + ")"));
+}
+
 hid_t check(hid_t id, const std::string& what) {
-  if (id < 0) throw Error("HDF5: " + what);
+  if (id < 0) fail(what);
   return id;
 }
 
 void check(herr_t rc, const std::string& what) {
-  if (rc < 0) throw Error("HDF5: " + what);
+  if (rc < 0) fail(what);
+}
+
+// Deflate expands at most ~1032:1; an unfiltered dataset cannot hold more than its file.
+constexpr double kMaxDeflateRatio = 1032.0;
+
+std::uint64_t fileSizeOf(hid_t obj) {
+  Handle f(check(H5Iget_file_id(obj), "cannot get the file of " + describe(obj)), H5Fclose);
+  hsize_t size = 0;
+  check(H5Fget_filesize(f.id(), &size), "cannot get the size of " + describe(obj));
+  return size;
+}
+
+// Refuses, before anything is allocated for it, a dataset whose declared size (or one chunk's)
+// the file cannot hold: `values` of `valueBytes` each, stored in a file of fileSizeOf(ds).
+void checkDeclaredSize(hid_t ds, const std::string& name, double values) {
+  Handle type(check(H5Dget_type(ds), "cannot get the type of " + name), H5Tclose);
+  const std::size_t valueBytes = H5Tget_size(type.id());
+  Handle dcpl(check(H5Dget_create_plist(ds), "cannot get the layout of " + name), H5Pclose);
+  const bool filtered = H5Pget_nfilters(dcpl.id()) > 0;
+  const double fileBytes = static_cast<double>(fileSizeOf(ds));
+  const double limit = filtered ? kMaxDeflateRatio * fileBytes : fileBytes;
+  auto refuse = [&](const std::string& what, double bytes) {
+    char b[160];
+    std::snprintf(b, sizeof b, "%s of %.0f bytes%s in a file of %.0f bytes", what.c_str(), bytes,
+                  filtered ? " (compressed at most 1032:1)" : "", fileBytes);
+    throw Error("HDF5: " + describe(ds) + ": " + b + ": damaged or not a run file");
+  };
+  if (values * static_cast<double>(valueBytes) > limit) refuse("declares " + formatCount(values) + " values", values * valueBytes);
+  if (H5Pget_layout(dcpl.id()) == H5D_CHUNKED) {
+    const int rank = H5Pget_chunk(dcpl.id(), 0, nullptr);
+    std::vector<hsize_t> chunk(static_cast<std::size_t>(std::max(rank, 0)));
+    if (rank > 0) check(H5Pget_chunk(dcpl.id(), rank, chunk.data()), "cannot get the chunks of " + name);
+    double chunkValues = 1;
+    for (hsize_t c : chunk) chunkValues *= static_cast<double>(c);
+    if (chunkValues * static_cast<double>(valueBytes) > limit) refuse("a chunk", chunkValues * valueBytes);
+  }
 }
 
 Handle plist(hid_t cls) {
@@ -80,6 +147,8 @@ std::vector<T> readArray(hid_t loc, const std::string& name, hid_t memType) {
   Handle ds = openDataset(loc, name);
   Handle space(check(H5Dget_space(ds.id()), "cannot get the dataspace of " + name), H5Sclose);
   hssize_t n = H5Sget_simple_extent_npoints(space.id());
+  if (n < 0) fail("cannot count the values of " + name);
+  checkDeclaredSize(ds.id(), name, static_cast<double>(n));
   std::vector<T> out(static_cast<std::size_t>(n));
   if (n > 0) check(H5Dread(ds.id(), memType, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "cannot read " + name);
   return out;
@@ -112,7 +181,16 @@ std::vector<std::string> readStrings(hid_t obj, bool isAttribute) {
   Handle type(check(isAttribute ? H5Aget_type(obj) : H5Dget_type(obj), "cannot get a type"), H5Tclose);
   if (H5Tget_class(type.id()) != H5T_STRING) throw Error("HDF5: " + describe(obj) + ": not a string");
   Handle space(check(isAttribute ? H5Aget_space(obj) : H5Dget_space(obj), "cannot get a dataspace"), H5Sclose);
-  std::size_t n = static_cast<std::size_t>(H5Sget_simple_extent_npoints(space.id()));
+  const hssize_t count = H5Sget_simple_extent_npoints(space.id());
+  if (count < 0) fail("cannot count the strings of " + describe(obj));
+  const std::size_t n = static_cast<std::size_t>(count);
+  // A string is at least one byte of the file (a variable-length one, its heap reference).
+  const double fileBytes = static_cast<double>(fileSizeOf(obj));
+  const std::size_t fixed = H5Tis_variable_str(type.id()) > 0 ? 1 : H5Tget_size(type.id());
+  if (static_cast<double>(n) * static_cast<double>(fixed) > fileBytes)
+    throw Error("HDF5: " + describe(obj) + ": declares " + std::to_string(n) + " strings of " +
+                std::to_string(fixed) + " bytes in a file of " + formatCount(fileBytes) +
+                " bytes: damaged or not a run file");
   std::vector<std::string> out;
   if (H5Tis_variable_str(type.id()) > 0) {
     Handle mem = stringType();
@@ -131,6 +209,47 @@ std::vector<std::string> readStrings(hid_t obj, bool isAttribute) {
     for (std::size_t i = 0; i < n; ++i) out.emplace_back(std::string(buf.data() + i * len, strnlen(buf.data() + i * len, len)));
   }
   return out;
+}
+
+// Why H5Fopen refused `path`: the file's own superblock says whether it is an HDF5 file at all and
+// how many bytes it should have (its end-of-file address), so a cut-off copy reads as truncated.
+std::string whyNotOpened(const std::string& path, const std::string& hdf5) {
+  static const char kSignature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::string("cannot read it: ") + std::strerror(errno);
+  std::error_code ec;
+  const std::uint64_t size = std::filesystem::file_size(path, ec);
+  auto readAt = [&](std::uint64_t at, void* out, std::size_t n) {
+    in.clear();
+    in.seekg(static_cast<std::streamoff>(at));
+    in.read(static_cast<char*>(out), static_cast<std::streamsize>(n));
+    return in.gcount() == static_cast<std::streamsize>(n);
+  };
+  auto little = [](const unsigned char* p, int n) {
+    std::uint64_t v = 0;
+    for (int k = n - 1; k >= 0; --k) v = (v << 8) | p[k];
+    return v;
+  };
+  // The superblock sits at 0, 512, 1024, 2048, ... (after a user block).
+  for (std::uint64_t at = 0; at + 8 <= size; at = at ? 2 * at : 512) {
+    unsigned char sb[64] = {};
+    if (!readAt(at, sb, 8) || std::memcmp(sb, kSignature, 8) != 0) continue;
+    const std::size_t got = std::min<std::uint64_t>(sizeof sb, size - at);
+    readAt(at, sb, got);
+    const int version = sb[8];
+    const int offsets = version <= 1 ? sb[13] : sb[9];
+    const std::size_t base = version == 0 ? 24 : version == 1 ? 28 : 12;  // base address field
+    if (version > 3 || (offsets != 4 && offsets != 8) || base + 3 * offsets > got)
+      return "damaged HDF5 superblock (version " + std::to_string(version) + ")" +
+             (hdf5.empty() ? std::string() : "; HDF5 says: " + hdf5);
+    const std::uint64_t baseAddr = little(sb + base, offsets);
+    const std::uint64_t eofAddr = little(sb + base + 2 * offsets, offsets);  // after base, free space / ext
+    if (baseAddr + eofAddr > size)
+      return "truncated: the file has " + std::to_string(size) + " bytes, its HDF5 superblock records " +
+             std::to_string(baseAddr + eofAddr) + " (an interrupted copy or write?)";
+    return "damaged HDF5 file" + (hdf5.empty() ? std::string() : " (HDF5 says: " + hdf5 + ")");
+  }
+  return size == 0 ? std::string("empty file, not an HDF5 file") : std::string("not an HDF5 file (no HDF5 signature)");
 }
 
 }  // namespace
@@ -153,9 +272,16 @@ File File::create(const std::string& path) {
 File File::openReadOnly(const std::string& path) {
   quiet();
   File f;
-  f.h_ = Handle(check(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "cannot open " + path +
-                      " (missing or not an HDF5 file)"),
-                H5Fclose);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw Error("HDF5: cannot open " + path + ": " +
+                (std::filesystem::exists(path, ec) ? "not a regular file" : "no such file"));
+  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (id < 0) {
+    const std::string hdf5 = takeErrorText();
+    throw Error("HDF5: cannot open " + path + ": " + whyNotOpened(path, hdf5));
+  }
+  f.h_ = Handle(id, H5Fclose);
   f.path_ = path;
   return f;
 }
@@ -339,6 +465,7 @@ void readFrame(hid_t loc, const std::string& name, hsize_t frame, std::vector<fl
     throw Error("HDF5: " + name + ": frame " + std::to_string(frame) + " out of range (" + std::to_string(dims[0]) +
                 " frames)");
   hsize_t start[3] = {frame, 0, 0}, count[3] = {1, dims[1], dims[2]};
+  checkDeclaredSize(ds.id(), name, static_cast<double>(dims[1]) * static_cast<double>(dims[2]));
   check(H5Sselect_hyperslab(fspace.id(), H5S_SELECT_SET, start, nullptr, count, nullptr), "cannot select a frame");
   Handle mspace(check(H5Screate_simple(3, count, nullptr), "cannot create a dataspace"), H5Sclose);
   out.resize(dims[1] * dims[2]);

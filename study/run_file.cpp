@@ -206,9 +206,24 @@ RunFileReader::RunFileReader(const std::string& path) : impl_(std::make_unique<I
   if (m.times.size() != dims[0])
     throw h5::Error(path + ": /particles/all/position/time has " + std::to_string(m.times.size()) +
                     " entries for " + std::to_string(dims[0]) + " frames");
-  if (h5::exists(f, "particles/all/position/step")) m.steps = h5::readInt64s(f, "particles/all/position/step");
-  m.velocity = h5::exists(f, "particles/all/velocity/value");
-  m.angular = h5::exists(f, "particles/all/angular_velocity/value");
+  if (h5::exists(f, "particles/all/position/step")) {
+    m.steps = h5::readInt64s(f, "particles/all/position/step");
+    if (m.steps.size() != dims[0])
+      throw h5::Error(path + ": /particles/all/position/step has " + std::to_string(m.steps.size()) +
+                      " entries for " + std::to_string(dims[0]) + " frames");
+  }
+  // Velocities are read into the positions' [frames][N][3] shape: any other shape is refused
+  // here rather than read past.
+  auto sameShape = [&](const char* what) {
+    const std::string ds = std::string("particles/all/") + what + "/value";
+    if (!h5::exists(f, ds)) return false;
+    if (h5::datasetDims(f, ds) != dims)
+      throw h5::Error(path + ": /" + ds + " must have the shape of /particles/all/position/value [" +
+                      std::to_string(dims[0]) + "][" + std::to_string(dims[1]) + "][3]");
+    return true;
+  };
+  m.velocity = sameShape("velocity");
+  m.angular = sameShape("angular_velocity");
   h5::Handle p = h5::openGroup(f, "parameters");
   for (const char* req : {"radius_m", "length_m"})
     if (!h5::hasAttribute(p.id(), req))
@@ -252,7 +267,7 @@ RunFileReader::RunFileReader(const std::string& path) : impl_(std::make_unique<I
     m.prov.threads = intAttrOr0(pv.id(), "threads");
     r.threads = m.prov.threads;
   }
-  if (h5::exists(f, "observables/revolutions/value")) m.revolutions = h5::readDoubles(f, "observables/revolutions/value");
+  if (h5::exists(f, "observables/revolutions/value")) m.revolutions = observable("revolutions");
 }
 
 RunFileReader::~RunFileReader() = default;
@@ -299,7 +314,12 @@ void RunFileReader::readFrame(std::size_t i, FrameState& out) const {
 std::vector<double> RunFileReader::observable(const std::string& name) const {
   const std::string ds = "observables/" + name + "/value";
   if (!h5::exists(impl_->file.id(), ds)) throw h5::Error(impl_->path + ": no dataset '/" + ds + "'");
-  return h5::readDoubles(impl_->file.id(), ds);
+  std::vector<double> v = h5::readDoubles(impl_->file.id(), ds);
+  // One value per frame: the analysis indexes it by frame.
+  if (v.size() != frameCount())
+    throw h5::Error(impl_->path + ": /" + ds + " has " + std::to_string(v.size()) + " entries for " +
+                    std::to_string(frameCount()) + " frames");
+  return v;
 }
 
 }  // namespace drumseg::study

@@ -2,6 +2,8 @@
 // that exist; identical input gives identical bytes (no HDF5 timestamps).
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <regex>
 
 #include "study/h5.h"
@@ -175,6 +177,117 @@ TEST(RunFile, ReaderNamesWhatIsMissing) {
     EXPECT_NE(std::string(e.what()).find("/particles/all/radius"), std::string::npos) << e.what();
   }
   EXPECT_THROW(RunFileReader(d.file("none.h5")), h5::Error);
+}
+
+std::string readerError(const std::string& path) {
+  try {
+    RunFileReader r(path);
+  } catch (const h5::Error& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+// A cut-off copy of a run.h5 (an interrupted copy or write) says so, with both sizes; it was
+// "missing or not an HDF5 file".
+TEST(RunFile, TruncatedFileIsReportedAsTruncated) {
+  ScratchDir d("truncated");
+  const std::string whole = d.file("run.h5"), cut = d.file("cut.h5");
+  writeRunFile(whole, sampleMeta(), sampleProvenance(), kFrames, fillFrame);
+  const std::string bytes = readText(whole);
+  {
+    std::ofstream out(cut, std::ios::binary);
+    out << bytes.substr(0, bytes.size() / 2);
+  }
+  EXPECT_EQ(readerError(cut), "HDF5: cannot open " + cut + ": truncated: the file has " +
+                                  std::to_string(bytes.size() / 2) + " bytes, its HDF5 superblock records " +
+                                  std::to_string(bytes.size()) + " (an interrupted copy or write?)");
+}
+
+TEST(RunFile, MissingAndForeignFilesAreNamedAsSuch) {
+  ScratchDir d("foreign");
+  EXPECT_EQ(readerError(d.file("none.h5")), "HDF5: cannot open " + d.file("none.h5") + ": no such file");
+  {
+    std::ofstream out(d.file("text.h5"));
+    out << "drum:\n  radius_m: 0.02\n";
+  }
+  EXPECT_EQ(readerError(d.file("text.h5")),
+            "HDF5: cannot open " + d.file("text.h5") + ": not an HDF5 file (no HDF5 signature)");
+}
+
+// A run file whose parts the reader needs: position/value [frames][n][3], time, radius, species,
+// parameters with radius_m and length_m.
+void writeMinimalRun(const std::string& path, hsize_t frames, hsize_t n) {
+  h5::File f = h5::File::create(path);
+  h5::Handle g = h5::createGroup(f.id(), "particles/all/position");
+  h5::writeFloats(g.id(), "value", std::vector<float>(frames * n * 3, 0.f), {frames, n, 3});
+  h5::writeDoubles(g.id(), "time", std::vector<double>(frames, 0.0));
+  h5::Handle all = h5::openGroup(f.id(), "particles/all");
+  h5::writeDoubles(all.id(), "radius", std::vector<double>(n, 1e-3));
+  h5::writeUInt8s(all.id(), "species", std::vector<std::uint8_t>(n, 0));
+  h5::Handle p = h5::createGroup(f.id(), "parameters");
+  h5::setAttribute(p.id(), "radius_m", 0.02);
+  h5::setAttribute(p.id(), "length_m", 0.004);
+}
+
+// readFrame reads velocities into the positions' shape: a smaller velocity dataset was read
+// past its end.
+TEST(RunFile, VelocityOfAnotherShapeIsRefused) {
+  ScratchDir d("shape");
+  const std::string path = d.file("run.h5");
+  writeMinimalRun(path, 2, 4);
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  {
+    h5::Handle g = h5::createGroup(f, "particles/all/velocity");
+    h5::writeFloats(g.id(), "value", std::vector<float>(2 * 1 * 3, 0.f), {2, 1, 3});
+  }
+  H5Fclose(f);
+  EXPECT_EQ(readerError(path), path + ": /particles/all/velocity/value must have the shape of "
+                                      "/particles/all/position/value [2][4][3]");
+}
+
+// A dataset declaring more values than its file can hold is refused before the reader allocates
+// for it (here 2e8 doubles, 1.6 GB, never written: HDF5 would hand back fill values).
+TEST(RunFile, DeclaredSizeBeyondTheFileIsRefusedBeforeAllocating) {
+  ScratchDir d("declared");
+  const std::string path = d.file("run.h5");
+  writeMinimalRun(path, 1, 2);
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  H5Ldelete(f, "particles/all/radius", H5P_DEFAULT);
+  const hsize_t dims[1] = {200000000};
+  hid_t space = H5Screate_simple(1, dims, nullptr);
+  hid_t ds = H5Dcreate2(f, "particles/all/radius", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  ASSERT_GE(ds, 0);
+  H5Dclose(ds);
+  H5Sclose(space);
+  H5Fclose(f);
+  const std::string size = std::to_string(std::filesystem::file_size(path));
+  EXPECT_EQ(readerError(path), "HDF5: " + path + ":/particles/all/radius: declares 200000000 values of 1600000000 "
+                               "bytes in a file of " + size + " bytes: damaged or not a run file");
+}
+
+// The analysis indexes observables by frame: one of another length is refused.
+TEST(RunFile, ObservableOfAnotherLengthIsRefused) {
+  ScratchDir d("observable");
+  const std::string path = d.file("run.h5");
+  writeRunFile(path, sampleMeta(), sampleProvenance(), kFrames, fillFrame);
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  H5Ldelete(f, "observables/drum_angle/value", H5P_DEFAULT);
+  {
+    h5::Handle g = h5::openGroup(f, "observables/drum_angle");
+    h5::writeDoubles(g.id(), "value", std::vector<double>{0.0, 1.0});
+  }
+  H5Fclose(f);
+  RunFileReader r(path);
+  try {
+    r.observable("drum_angle");
+    FAIL() << "a drum_angle of 2 entries for 4 frames was accepted";
+  } catch (const h5::Error& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": /observables/drum_angle/value has 2 entries for 4 frames");
+  }
 }
 
 }  // namespace
