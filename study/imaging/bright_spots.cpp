@@ -142,6 +142,94 @@ void checkDrumCircle(const DrumCircle& drum, int width, int height, const std::s
   }
 }
 
+namespace {
+
+// Kasa least-squares circle through points: x^2 + y^2 + D x + E y + F = 0.
+DrumCircle kasaFit(const std::vector<Eigen::Vector2d>& points, const std::vector<char>& use) {
+  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!use[i]) continue;
+    const Eigen::Vector3d row(points[i].x(), points[i].y(), 1.0);
+    ata += row * row.transpose();
+    atb += row * (-points[i].squaredNorm());
+  }
+  const Eigen::Vector3d def = ata.ldlt().solve(atb);
+  DrumCircle c;
+  c.centreX_px = -0.5 * def[0];
+  c.centreY_px = -0.5 * def[1];
+  c.radius_px = std::sqrt(std::max(0.0, c.centreX_px * c.centreX_px +
+                                            c.centreY_px * c.centreY_px - def[2]));
+  return c;
+}
+
+double offCircle(const DrumCircle& c, const Eigen::Vector2d& p) {
+  return std::abs(std::hypot(p.x() - c.centreX_px, p.y() - c.centreY_px) - c.radius_px);
+}
+
+// The circle most points lie on, whatever the others do: RANSAC over circles through three
+// points at least 20 degrees of ray apart (fixed seed: deterministic), then least squares on the
+// points within `tolerance` of the best one, twice. Returns the inliers' count in `inliers` and
+// the angle they span (of the 720 rays' directions) in `span_deg`.
+DrumCircle robustCircle(const std::vector<Eigen::Vector2d>& points,
+                        const std::vector<int>& ray, double tolerance, int& inliers,
+                        double& span_deg) {
+  const int n = static_cast<int>(points.size());
+  inliers = 0;
+  span_deg = 0;
+  DrumCircle best;
+  if (n < 3) return best;
+  std::uint64_t state = 0x9E3779B97F4A7C15ull;
+  auto next = [&](int bound) {  // xorshift64*: the same draws on every platform
+    state ^= state >> 12;
+    state ^= state << 25;
+    state ^= state >> 27;
+    return static_cast<int>(((state * 0x2545F4914F6CDD1Dull) >> 33) % bound);
+  };
+  auto apart = [&](int a, int b) {
+    const int d = std::abs(ray[a] - ray[b]);
+    return std::min(d, 720 - d) >= 40;
+  };
+  for (int trial = 0; trial < 2000; ++trial) {
+    const int i = next(n), j = next(n), k = next(n);
+    if (!apart(i, j) || !apart(j, k) || !apart(i, k)) continue;
+    std::vector<char> three(points.size(), 0);
+    three[i] = three[j] = three[k] = 1;
+    const DrumCircle c = kasaFit(points, three);
+    if (!(c.radius_px > 0)) continue;
+    int count = 0;
+    for (const auto& p : points) count += offCircle(c, p) <= tolerance;
+    if (count > inliers) {
+      inliers = count;
+      best = c;
+    }
+  }
+  if (inliers < 3) return best;
+  std::vector<char> use(points.size(), 0);
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int i = 0; i < n; ++i) use[i] = offCircle(best, points[i]) <= tolerance;
+    best = kasaFit(points, use);
+  }
+  std::vector<char> covered(720, 0);
+  inliers = 0;
+  for (int i = 0; i < n; ++i) {
+    if (offCircle(best, points[i]) <= tolerance) {
+      ++inliers;
+      covered[ray[i]] = 1;
+    }
+  }
+  // The span: 360 degrees minus the largest run of rays without an inlier.
+  int gap = 0, run = 0;
+  for (int r = 0; r < 2 * 720; ++r) {
+    run = covered[r % 720] ? 0 : run + 1;
+    gap = std::max(gap, std::min(run, 720));
+  }
+  span_deg = 0.5 * (720 - gap);
+  return best;
+}
+
+}  // namespace
+
 DrumCircle detectDrum(const GrayImage& gray, const std::string& source, int rimContrast) {
   const int w = gray.width, h = gray.height;
   if (w < 16 || h < 16) throw std::runtime_error(source + ": image too small to find a drum");
@@ -156,10 +244,16 @@ DrumCircle detectDrum(const GrayImage& gray, const std::string& source, int rimC
   std::nth_element(border.begin(), border.begin() + border.size() / 2, border.end());
   const int level = border[border.size() / 2] + rimContrast;
 
+  // Along each ray from the picture centre, coming in from the frame edge: the rim's outer edge
+  // (the first pixel at or above the level; none where the rim leaves the frame), then its inner
+  // edge (the first pixel below the level again, where the dark back plate shows). Where the bed
+  // lies against the wall, the run of bright pixels goes on into the beads and ends anywhere
+  // inside: those points are not on the inner circle and the robust fit leaves them out.
   const double cx0 = 0.5 * w, cy0 = 0.5 * h;
+  const double tMin = 0.05 * std::min(w, h);
   const int rays = 720;
-  std::vector<Eigen::Vector2d> edge;
-  std::vector<double> edgeAngle;
+  std::vector<Eigen::Vector2d> outer, inner;
+  std::vector<int> outerRay, innerRay;
   std::vector<double> rimRun;
   for (int k = 0; k < rays; ++k) {
     const double a = 2.0 * kPi * k / rays;
@@ -168,58 +262,50 @@ DrumCircle detectDrum(const GrayImage& gray, const std::string& source, int rimC
     const double tx = dx > 0 ? (w - 1 - cx0) / dx : dx < 0 ? -cx0 / dx : 1e30;
     const double ty = dy > 0 ? (h - 1 - cy0) / dy : dy < 0 ? -cy0 / dy : 1e30;
     const double tEnd = std::min(tx, ty);
-    double tEdge = -1;
-    for (double t = tEnd; t > 0.05 * std::min(w, h); t -= 0.5) {
-      const int x = static_cast<int>(cx0 + t * dx), y = static_cast<int>(cy0 + t * dy);
-      if (gray.at(x, y) >= level) {
-        tEdge = t;
-        break;
-      }
+    auto bright = [&](double t) {
+      return gray.at(static_cast<int>(cx0 + t * dx), static_cast<int>(cy0 + t * dy)) >= level;
+    };
+    double t = tEnd;
+    while (t > tMin && !bright(t)) t -= 0.5;
+    if (t <= tMin) continue;  // no rim on this ray
+    const double tOuter = t;
+    const bool cut = tOuter > tEnd - 1.5;  // the rim runs out of the frame here
+    if (!cut) {
+      outer.emplace_back(cx0 + tOuter * dx, cy0 + tOuter * dy);
+      outerRay.push_back(k);
     }
-    if (tEdge < 0 || tEdge > tEnd - 1.5) continue;  // no edge, or the drum is cut by the frame
-    edge.emplace_back(cx0 + tEdge * dx, cy0 + tEdge * dy);
-    edgeAngle.push_back(a);
-    if (a > kPi / 8 && a < kPi - kPi / 8) {  // upper half: run of rim pixels inwards
-      double t = tEdge;
-      const double tMin = tEdge * 0.85;
-      while (t > tMin) {
-        const int x = static_cast<int>(cx0 + t * dx), y = static_cast<int>(cy0 + t * dy);
-        if (gray.at(x, y) < level) break;
-        t -= 0.5;
-      }
-      if (t > tMin) rimRun.push_back(tEdge - t);
-    }
+    while (t > tMin && bright(t)) t -= 0.5;
+    if (t <= tMin) continue;
+    // The inner edge between the last bright sample (t + 0.5) and this one.
+    inner.emplace_back(cx0 + (t + 0.25) * dx, cy0 + (t + 0.25) * dy);
+    innerRay.push_back(k);
+    if (!cut && a > kPi / 8 && a < kPi - kPi / 8) rimRun.push_back(tOuter - t);
   }
-  if (edge.size() < 90) {
+  if (outer.size() + inner.size() < 90) {
     throw std::runtime_error(source + ": cannot find the drum rim: only " +
-                             std::to_string(edge.size()) + " of 720 rays from the centre cross "
-                             "a rim brighter than the background by " +
-                             std::to_string(rimContrast) + " gray levels; give --drum cx,cy,r");
+                             std::to_string(std::max(outer.size(), inner.size())) +
+                             " of 720 rays from the centre cross a rim brighter than the "
+                             "background by " + std::to_string(rimContrast) +
+                             " gray levels; give --drum cx,cy,r");
   }
-  // Kasa fit: x^2 + y^2 + D x + E y + F = 0, least squares; then drop outliers and refit.
-  DrumCircle fit;
-  std::vector<char> use(edge.size(), 1);
-  for (int pass = 0; pass < 3; ++pass) {
-    Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d atb = Eigen::Vector3d::Zero();
-    int used = 0;
-    for (std::size_t i = 0; i < edge.size(); ++i) {
-      if (!use[i]) continue;
-      const Eigen::Vector3d row(edge[i].x(), edge[i].y(), 1.0);
-      ata += row * row.transpose();
-      atb += row * (-(edge[i].squaredNorm()));
-      ++used;
-    }
-    if (used < 20) break;
-    const Eigen::Vector3d def = ata.ldlt().solve(atb);
-    fit.centreX_px = -0.5 * def[0];
-    fit.centreY_px = -0.5 * def[1];
-    fit.radius_px = std::sqrt(std::max(0.0, fit.centreX_px * fit.centreX_px +
-                                                 fit.centreY_px * fit.centreY_px - def[2]));
-    const Eigen::Vector2d c(fit.centreX_px, fit.centreY_px);
-    for (std::size_t i = 0; i < edge.size(); ++i) {
-      use[i] = std::abs((edge[i] - c).norm() - fit.radius_px) <= 3.0;
-    }
+  const double tolerance = std::max(1.5, 0.004 * std::min(w, h));
+  // The inner edge, when a quarter of the rays and a half-turn of directions agree on it.
+  int nInner = 0;
+  double spanInner = 0;
+  DrumCircle fit = robustCircle(inner, innerRay, tolerance, nInner, spanInner);
+  if (nInner >= rays / 4 && spanInner >= 180.0) return fit;
+  // Otherwise the outer edge minus the rim's width (the median run of rim pixels along the
+  // upper-half rays, where the drum is usually empty).
+  int nOuter = 0;
+  double spanOuter = 0;
+  fit = robustCircle(outer, outerRay, tolerance, nOuter, spanOuter);
+  if (nOuter < 90 || spanOuter < 90.0) {
+    throw std::runtime_error(source + ": cannot find the drum rim: its inner edge is seen on " +
+                             std::to_string(nInner) + " of 720 rays over " +
+                             num(spanInner) + " degrees and its outer edge on " +
+                             std::to_string(nOuter) + " rays over " + num(spanOuter) +
+                             " degrees (need 180 rays over 180 degrees, or 90 over 90); "
+                             "give --drum cx,cy,r");
   }
   double rimWidth = 0;
   if (rimRun.size() >= 10) {
@@ -279,6 +365,52 @@ std::vector<Detection> detectBrightSpots(const GrayImage& gray, const DrumCircle
   return out;
 }
 
+AreaClasses splitAreaClasses(std::span<const int> areas_px, const std::string& where,
+                             const std::string& hint) {
+  if (areas_px.size() < 8) {
+    throw std::runtime_error(where + ": only " + std::to_string(areas_px.size()) +
+                             " bright areas (need >= 8 to tell two sizes apart); " + hint);
+  }
+  std::vector<double> logArea;
+  for (int a : areas_px) logArea.push_back(std::log(static_cast<double>(std::max(1, a))));
+  std::sort(logArea.begin(), logArea.end());
+  const std::size_t n = logArea.size();
+  std::vector<double> prefix(n + 1, 0.0);
+  for (std::size_t i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + logArea[i];
+  double bestBetween = -1;
+  std::size_t split = 0;  // upper cluster starts at split
+  for (std::size_t k = 1; k < n; ++k) {
+    if (logArea[k] == logArea[k - 1]) continue;  // split only between distinct areas
+    const double nl = static_cast<double>(k), nu = static_cast<double>(n - k);
+    const double ml = prefix[k] / nl, mu = (prefix[n] - prefix[k]) / nu;
+    const double between = nl * nu * (ml - mu) * (ml - mu);
+    if (between > bestBetween) {
+      bestBetween = between;
+      split = k;
+    }
+  }
+  if (split == 0) {
+    throw std::runtime_error(where + ": all bright areas have the same size; cannot split "
+                             "big from small; " + hint);
+  }
+  AreaClasses c;
+  c.smallMeanArea_px = std::exp(prefix[split] / split);
+  c.bigMeanArea_px = std::exp((prefix[n] - prefix[split]) / (n - split));
+  if (c.bigMeanArea_px < 2.0 * c.smallMeanArea_px) {
+    throw std::runtime_error(where + ": bright areas form one size only (cluster means " +
+                             num(c.smallMeanArea_px) + " and " + num(c.bigMeanArea_px) +
+                             " px, less than 2x apart); " + hint);
+  }
+  // The boundary: the midpoint of the two cluster means in log(area) (their geometric mean).
+  c.bigMinArea_px = static_cast<int>(std::ceil(std::sqrt(c.smallMeanArea_px * c.bigMeanArea_px)));
+  const double medianSmall = std::exp(logArea[split / 2]);
+  c.smallMinArea_px = std::max(1, static_cast<int>(std::lround(medianSmall / 4.0)));
+  if (c.bigMinArea_px <= c.smallMinArea_px) c.bigMinArea_px = c.smallMinArea_px + 1;
+  c.areas = static_cast<int>(n);
+  c.smallAreas = static_cast<int>(split);
+  return c;
+}
+
 Calibration calibrateSpots(const GrayImage& gray, const DrumCircle& drum, int x0, int y0,
                            int size, const SpotOptions& base) {
   if (size < 16 || x0 < 0 || y0 < 0 || x0 + size > gray.width || y0 + size > gray.height) {
@@ -333,44 +465,14 @@ Calibration calibrateSpots(const GrayImage& gray, const DrumCircle& drum, int x0
                              " bright areas at the calibrated threshold " +
                              std::to_string(upper) + " (need >= 8); choose a window on the bed");
   }
-  std::vector<double> logArea;
-  for (const Area& a : areas) logArea.push_back(std::log(static_cast<double>(a.count)));
-  std::sort(logArea.begin(), logArea.end());
-  const std::size_t n = logArea.size();
-  std::vector<double> prefix(n + 1, 0.0);
-  for (std::size_t i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + logArea[i];
-  double bestBetween = -1;
-  std::size_t split = 0;  // upper cluster starts at split
-  for (std::size_t k = 1; k < n; ++k) {
-    if (logArea[k] == logArea[k - 1]) continue;  // split only between distinct areas
-    const double nl = static_cast<double>(k), nu = static_cast<double>(n - k);
-    const double ml = prefix[k] / nl, mu = (prefix[n] - prefix[k]) / nu;
-    const double between = nl * nu * (ml - mu) * (ml - mu);
-    if (between > bestBetween) {
-      bestBetween = between;
-      split = k;
-    }
-  }
-  if (split == 0) {
-    throw std::runtime_error(where + ": all bright areas have the same size; cannot split "
-                             "big from small, give --big-area");
-  }
-  cal.smallMeanArea_px = std::exp(prefix[split] / split);
-  cal.bigMeanArea_px = std::exp((prefix[n] - prefix[split]) / (n - split));
-  if (cal.bigMeanArea_px < 2.0 * cal.smallMeanArea_px) {
-    throw std::runtime_error(where + ": bright areas form one size only (cluster means " +
-                             num(cal.smallMeanArea_px) + " and " + num(cal.bigMeanArea_px) +
-                             " px, less than 2x apart); choose a window with both bead sizes "
-                             "or give --big-area");
-  }
-  // The boundary: the midpoint of the two cluster means in log(area) (their geometric mean).
-  cal.options.bigMinArea_px =
-      static_cast<int>(std::ceil(std::sqrt(cal.smallMeanArea_px * cal.bigMeanArea_px)));
-  const double medianSmall = std::exp(logArea[split / 2]);
-  cal.options.smallMinArea_px = std::max(1, static_cast<int>(std::lround(medianSmall / 4.0)));
-  if (cal.options.bigMinArea_px <= cal.options.smallMinArea_px) {
-    cal.options.bigMinArea_px = cal.options.smallMinArea_px + 1;
-  }
+  std::vector<int> sizes;
+  for (const Area& a : areas) sizes.push_back(a.count);
+  const AreaClasses classes =
+      splitAreaClasses(sizes, where, "choose a window with both bead sizes or give --big-area");
+  cal.options.bigMinArea_px = classes.bigMinArea_px;
+  cal.options.smallMinArea_px = classes.smallMinArea_px;
+  cal.smallMeanArea_px = classes.smallMeanArea_px;
+  cal.bigMeanArea_px = classes.bigMeanArea_px;
   return cal;
 }
 

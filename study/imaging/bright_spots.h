@@ -44,15 +44,20 @@ struct DrumCircle {
 // inside a width x height picture (or the radius is not positive). `source` names the file.
 void checkDrumCircle(const DrumCircle& drum, int width, int height, const std::string& source);
 
-// Finds the drum from its rim, for pictures taken as the paper's step 1 (drum centred, nearly
-// filling the frame, darker background around it):
+// Finds the drum from its rim, for pictures taken as the paper's step 1 (drum centred, darker
+// background around it, the back plate darker than the rim where the drum is empty):
 //   - background level b = median gray of the picture's outer border (2% of each side);
-//   - along 720 rays from the picture centre, coming in from the frame edge, the first pixel
-//     with gray >= b + rimContrast is a point of the rim's outer edge; a Kasa least-squares
-//     circle is fitted to them, points more than 3 px off are dropped and the fit repeated;
-//   - the rim's width is the median run of such pixels inwards along the rays of the upper
-//     half (the drum is usually empty there); the drum radius is the outer radius minus it.
-// Throws std::runtime_error naming `source` when fewer than 90 rays find an edge.
+//   - along 720 rays from the picture centre, coming in from the frame edge: the first pixel
+//     with gray >= b + rimContrast is on the rim's outer edge (none where the rim leaves the
+//     frame, as in a small render whose rim is wider than the margin), and the first pixel below
+//     that level again is on its inner edge (where the back plate shows; where beads lie against
+//     the wall the bright run goes on into the bed and ends anywhere inside);
+//   - the drum is the circle most inner-edge points lie on (RANSAC over circles through three
+//     points >= 20 degrees apart, then least squares on those within max(1.5 px, 0.4% of the
+//     picture's smaller side)), when at least 180 rays over at least 180 degrees agree on it;
+//   - otherwise the same fit on the outer-edge points (>= 90 rays over >= 90 degrees) minus the
+//     rim's width, the median run of rim pixels inwards along the upper-half rays.
+// Throws std::runtime_error naming `source` when neither edge is found.
 DrumCircle detectDrum(const GrayImage& gray, const std::string& source, int rimContrast = 25);
 
 struct SpotOptions {
@@ -90,6 +95,20 @@ std::vector<Detection> detectBrightSpots(const GrayImage& gray, const DrumCircle
 // Throws std::invalid_argument when the window leaves the picture, and std::runtime_error when
 // the window holds fewer than 8 bright areas or only one size (cluster means less than 2x
 // apart), saying so.
+// The big/small boundary from the sizes of bright areas (calibrateSpots' second step; also
+// `drumseg photo`'s default over the whole drum): a two-cluster Otsu split of log(area);
+// bigMinArea_px = the geometric mean of the two clusters' geometric-mean areas, rounded up (the
+// midpoint in log(area)); smallMinArea_px = max(1, round(median small area / 4)). Throws
+// std::runtime_error starting with `where` and ending with `hint` for fewer than 8 areas or one
+// size only (cluster means less than 2x apart).
+struct AreaClasses {
+  int bigMinArea_px = 0, smallMinArea_px = 0;
+  double smallMeanArea_px = 0, bigMeanArea_px = 0;
+  int areas = 0, smallAreas = 0;  // areas split, and those in the small cluster
+};
+AreaClasses splitAreaClasses(std::span<const int> areas_px, const std::string& where,
+                             const std::string& hint);
+
 struct Calibration {
   SpotOptions options;
   int areasSeen = 0;

@@ -208,6 +208,28 @@ Arguments parse(const std::vector<std::string>& args) {
   return a;
 }
 
+// Without --big-area or --calibrate: the big/small boundary from the picture's own bright areas
+// inside the drum (splitAreaClasses), so that a picture at another scale than the paper's
+// 5.76 px/mm (an enlarged render, a closer camera) still reads both sizes. Where the areas do not
+// form two sizes, the paper's boundary (SpotOptions) stays. Returns how the boundary was chosen.
+std::string splitClassesOnTheWholeDrum(const GrayImage& gray, const DrumCircle& drum,
+                                       SpotOptions& spots, bool setSmallMinArea) {
+  SpotOptions all = spots;
+  all.smallMinArea_px = 1;
+  all.bigMinArea_px = 2;
+  std::vector<int> areas;
+  for (const Detection& d : detectBrightSpots(gray, drum, all)) areas.push_back(d.area_px);
+  try {
+    const AreaClasses c = splitAreaClasses(areas, "", "");
+    spots.bigMinArea_px = c.bigMinArea_px;
+    if (setSmallMinArea) spots.smallMinArea_px = c.smallMinArea_px;
+    checkSpotOptions(spots);
+    return "from the picture's " + std::to_string(c.areas) + " bright areas";
+  } catch (const std::exception&) {
+    return "(the paper's; the bright areas do not form two sizes)";
+  }
+}
+
 }  // namespace
 
 std::string photoUsage() {
@@ -219,8 +241,10 @@ std::string photoUsage() {
          "                        the rim)\n"
          "  --drum-radius-m R     drum radius in metres (default 0.1)\n"
          "  --threshold G         gray level of a bright pixel, 1-255 (default 215)\n"
-         "  --big-area A          bright areas of A px or more are big beads (default 9)\n"
-         "  --small-area A        bright areas below A px are noise (default 1)\n"
+         "  --big-area A          bright areas of A px or more are big beads (default: the\n"
+         "                        split of the picture's own areas into two sizes, else 9)\n"
+         "  --small-area A        bright areas below A px are noise (default: a quarter of\n"
+         "                        the median small area, at least 1)\n"
          "  --max-area A          bright areas above A px are rejected (default 0 = none)\n"
          "  --calibrate x,y[,s]   pick threshold and areas from the s x s window (default 150)\n"
          "                        with upper-left corner x,y of each image\n"
@@ -295,6 +319,8 @@ int photoCommand(const std::vector<std::string>& args) {
       if (a.smallArea) spots.smallMinArea_px = *a.smallArea;
       checkSpotOptions(spots);
     }
+    std::string classes = a.bigArea ? "given" : a.calibrate ? "calibrated" : "";
+    if (classes.empty()) classes = splitClassesOnTheWholeDrum(gray, drum, spots, !a.smallArea);
     const std::vector<Detection> detections = detectBrightSpots(gray, drum, spots);
     const analysis::MixingResult index = imageMixingIndex(detections, drum, a.mixing);
     int nBig = 0, nSmall = 0;
@@ -323,7 +349,8 @@ int photoCommand(const std::vector<std::string>& args) {
     std::cout << file.string() << ": " << nBig << " big, " << nSmall
               << " small, weighted Lacey M = " << fmt(index.weightedLacey) << " (Lacey "
               << fmt(index.lacey) << ", " << index.cellsUsed << " cells, threshold "
-              << spots.threshold << ", big >= " << spots.bigMinArea_px << " px)\n";
+              << spots.threshold << ", big >= " << spots.bigMinArea_px << " px " << classes
+              << ")\n";
   }
   writeText(a.out / "photo_summary.csv", summary.str());
   return 0;

@@ -81,7 +81,8 @@ const fs::path& photoFile() {
 TEST(PhotoCommand, WritesDetectionsIndexAndAnnotatedPicture) {
   const fs::path out = scratch() / "given";
   ASSERT_EQ(imaging::photoCommand({photoFile().string(), "--drum", "480,300,288",
-                                   "--drum-radius-m", "0.05", "--out", out.string()}),
+                                   "--drum-radius-m", "0.05", "--big-area", "9", "--out",
+                                   out.string()}),
             0);
   const auto det = lines(out / "bed_detections.csv");
   ASSERT_GT(det.size(), 1000u);

@@ -1,0 +1,147 @@
+// `drumseg photo` with default options on the picture the project publishes as its example,
+// figures/photo_like_render.png: a photo-like render made as study/figures.cpp makes it (the
+// paper's 5.76 px/mm, height = 12000 x drum radius, width 8/5 of it, then enlarged by pixel
+// replication to at least 1200 px wide). The drum finder took the outer edge of the rim (418 px
+// for the ci study's 15 mm drum, whose rim leaves the frame at the top and bottom) and the fixed
+// 9 px big/small boundary read every enlarged highlight as big: 0 small beads.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "render/image_io.h"
+#include "study/imaging/photo_command.h"
+#include "study/imaging/validation.h"
+#include "tests/study/imaging/test_beds.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace drumseg;
+
+fs::path scratch() {
+  struct Dir {
+    fs::path path = fs::temp_directory_path() / ("drumseg_own_render_" + std::to_string(::getpid()));
+    Dir() { fs::create_directories(path); }
+    ~Dir() {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  };
+  static const Dir dir;
+  return dir.path;
+}
+
+// study/figures.cpp's enlarge(): pixel replication by the whole factor that makes the picture at
+// least minWidth_px wide.
+render::Image enlarge(const render::Image& in, int minWidth_px) {
+  const int k = std::max(1, minWidth_px / std::max(1, in.width));
+  if (k == 1) return in;
+  render::Image out(in.width * k, in.height * k, in.channels);
+  for (int y = 0; y < out.height; ++y)
+    for (int x = 0; x < out.width; ++x)
+      for (int c = 0; c < in.channels; ++c)
+        out.pixels[out.index(x, y) + c] = in.pixels[in.index(x / k, y / k) + c];
+  return out;
+}
+
+struct Published {
+  fs::path file;
+  int scale = 1;                  // enlargement factor
+  imaging::PhotoValidation truth;  // the render's own drum circle and visible beads
+};
+
+// figures.cpp's photoOptionsFor() for a drum of radius R, length L, the ci study's grid.
+Published publish(double R, double L, const std::string& name,
+                  const render::PhotoOptions& camera = {}) {
+  imaging::testing::TestBedOptions bo;
+  bo.drumRadius_m = R;
+  bo.drumLength_m = L;
+  bo.fillTop_m = 0.2 * R;
+  bo.frontAttempts = static_cast<int>(400000 * (R / 0.1) * (R / 0.1)) + 4000;
+  bo.backAttempts = static_cast<int>(60000 * (R / 0.1) * (R / 0.1)) + 600;
+  const auto bed = imaging::testing::makeTestBed(bo);
+  imaging::PhotoValidationOptions o;
+  o.photo = camera;
+  const int h = std::max(120, static_cast<int>(std::lround(R * 12000.0)));
+  o.photo.height_px = h;
+  o.photo.width_px = (h * 8) / 5;
+  o.mixing.drumRadius_m = R;
+  o.mixing.bigDiameter_m = 1.8e-3;
+  o.mixing.smallDiameter_m = 0.85e-3;
+  o.mixing.grid.cellSize_m = 0.004;
+  o.mixing.grid.minOccupancy = 5;
+  Published p;
+  p.truth = imaging::validatePhotoMethod(bed.position_m, bed.diameter_m, bed.isSmall, R, L, o);
+  const render::Image big = enlarge(p.truth.photo, 1200);
+  p.scale = big.width / p.truth.photo.width;
+  p.file = scratch() / (name + ".png");
+  render::writePng(big, p.file);
+  return p;
+}
+
+std::vector<std::string> indexRow(const fs::path& file) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  std::getline(in, line);
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  for (std::string item; std::getline(ss, item, ',');) out.push_back(item);
+  return out;
+}
+
+void expectDefaultPipelineReads(const Published& p, const std::string& name) {
+  const fs::path out = scratch() / (name + "_out");
+  ASSERT_EQ(imaging::photoCommand({p.file.string(), "--out", out.string()}), 0);
+  const auto row = indexRow(out / (name + "_index.csv"));
+  ASSERT_EQ(row.size(), 15u);
+  const double k = p.scale;
+  const auto& drum = p.truth.drum;
+  // The drum circle within 2 px of the truth, and within 1% of the radius.
+  const double tolerance = std::max(2.0, 0.01 * drum.radius_px * k);
+  EXPECT_NEAR(std::stod(row[3]), drum.centreX_px * k, tolerance) << "drum_cx_px";
+  EXPECT_NEAR(std::stod(row[4]), drum.centreY_px * k, tolerance) << "drum_cy_px";
+  EXPECT_NEAR(std::stod(row[5]), drum.radius_px * k, tolerance) << "drum_r_px";
+  // Both classes found, each count within 10% of the beads the camera sees.
+  const int big = std::stoi(row[9]), small = std::stoi(row[10]);
+  const auto& t = p.truth.whole;
+  std::cout << name << ": drum " << row[3] << ", " << row[4] << ", r " << row[5] << " (truth "
+            << drum.centreX_px * k << ", " << drum.centreY_px * k << ", r "
+            << drum.radius_px * k << "); big " << big << " (visible " << t.trueBig
+            << "), small " << small << " (visible " << t.trueSmall << "), big >= " << row[8]
+            << " px\n";
+  EXPECT_NEAR(big, t.trueBig, 0.1 * t.trueBig);
+  EXPECT_NEAR(small, t.trueSmall, 0.1 * t.trueSmall);
+}
+
+// The ci study's drum (15 mm): 180x288 px, enlarged 4x to 1152x720; the rim (18 px, 72 px
+// enlarged) leaves the frame at the top and the bottom.
+TEST(OwnRender, DefaultPhotoOptionsReadTheCiStudysPublishedRender) {
+  expectDefaultPipelineReads(publish(0.015, 0.004, "ci_render"), "ci_render");
+}
+
+// The reduced study's drum (20 mm): 240x384 px, enlarged 3x to 1152x720; the rim leaves the
+// frame at the top and the bottom too.
+TEST(OwnRender, DefaultPhotoOptionsReadTheReducedStudysPublishedRender) {
+  expectDefaultPipelineReads(publish(0.02, 0.004, "reduced_render"), "reduced_render");
+}
+
+// A 50 mm drum: 600x960 px, not enlarged, the whole rim inside the frame (as before the fix).
+TEST(OwnRender, DefaultPhotoOptionsReadAnUnenlargedRender) {
+  expectDefaultPipelineReads(publish(0.05, 0.01, "large_render"), "large_render");
+}
+
+// The ci render with the camera imperfections of validation_test's middle case: noise 8 gray
+// levels, a top-to-bottom illumination gradient of 0.4 and a vignette of 0.2.
+TEST(OwnRender, DefaultPhotoOptionsReadANoisyUnevenlyLitRender) {
+  render::PhotoOptions camera;
+  camera.noiseSigma = 8;
+  camera.illuminationGradient = 0.4;
+  camera.vignette = 0.2;
+  expectDefaultPipelineReads(publish(0.015, 0.004, "noisy_render", camera), "noisy_render");
+}
+
+}  // namespace
