@@ -5,6 +5,8 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -13,6 +15,8 @@
 #include <iostream>
 #include <map>
 #include <sstream>
+
+#include <yaml-cpp/yaml.h>
 
 #include "engine/simulation.h"
 #include "study/progress.h"
@@ -38,6 +42,79 @@ std::map<std::string, std::string> readKeyValues(const fs::path& p) {
   std::string key, value;
   while (in >> key && std::getline(in, value)) kv[key] = value.empty() ? value : value.substr(1);
   return kv;
+}
+
+// The study file and the files it `extends`, the base first (loadStudy has checked the chain).
+std::vector<fs::path> extendsChain(const std::string& studyPath) {
+  std::vector<fs::path> chain{studyPath};
+  for (int depth = 0; depth < 8; ++depth) {
+    const YAML::Node root = YAML::LoadFile(chain.back().string());
+    const YAML::Node e = root.IsMap() ? root["extends"] : YAML::Node();
+    if (!e || !e.IsScalar()) break;
+    chain.push_back(chain.back().parent_path() / e.Scalar());
+  }
+  std::reverse(chain.begin(), chain.end());
+  return chain;
+}
+
+// `from` over `into`, key by key into the sections, as loadStudy reads an `extends` chain: a
+// child's value replaces its base's, an empty section keeps the base's, `matrix` is replaced whole.
+void mergeStudyNode(YAML::Node into, const YAML::Node& from, bool top) {
+  for (auto it = from.begin(); it != from.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    if (top && key == "extends") continue;
+    const YAML::Node& base = into;
+    const YAML::Node have = base[key];
+    if (it->second.IsMap() && have && have.IsMap() && !(top && key == "matrix")) mergeStudyNode(into[key], it->second, false);
+    else if (!(it->second.IsNull() && have)) into[key] = YAML::Clone(it->second);
+  }
+}
+
+// The study as one file on its own: the file itself when it extends nothing (its lines kept,
+// so messages name the same lines), else its `extends` chain merged. `study:` is always set, as
+// the name would otherwise come from the file name.
+std::string standaloneStudyText(const StudySpec& st, const std::string& studyPath, bool merged) {
+  const std::vector<fs::path> chain = extendsChain(studyPath);
+  const YAML::Node own = YAML::LoadFile(studyPath);
+  if (chain.size() == 1 && !merged) {
+    std::string text = slurp(studyPath);
+    if (!own["study"]) text += std::string(text.empty() || text.back() == '\n' ? "" : "\n") + "study: " + st.name + "\n";
+    return text;
+  }
+  YAML::Node all(YAML::NodeType::Map);
+  for (const fs::path& f : chain) mergeStudyNode(all, YAML::LoadFile(f.string()), true);
+  all["study"] = st.name;
+  YAML::Emitter out;
+  out << all;
+  std::string from;
+  for (auto f = chain.rbegin(); f != chain.rend(); ++f) from += (from.empty() ? "" : ", which extends ") + f->string();
+  return "# The study of this folder, written by `drumseg plan` from " + from +
+         ",\n# resolved into one file, so that a copy of the folder runs on its own.\n" + out.c_str() + "\n";
+}
+
+// The same runs, analyses and names as `st`?
+bool sameStudy(const StudySpec& a, const StudySpec& b) {
+  if (a.name != b.name || a.runs.size() != b.runs.size()) return false;
+  for (std::size_t i = 0; i < a.runs.size(); ++i)
+    if (canonicalRunText(a.runs[i]) != canonicalRunText(b.runs[i]) ||
+        canonicalAnalysisText(a.runs[i]) != canonicalAnalysisText(b.runs[i]))
+      return false;
+  return true;
+}
+
+// DIR/study.yaml, the folder's own copy of the study that study.mk names; checked to give the
+// very same runs. Returns whether it was written or changed.
+bool writeStudyCopy(const StudySpec& st, const std::string& studyPath, const fs::path& outDir) {
+  const fs::path copy = outDir / "study.yaml";
+  if (fs::exists(studyPath) && fs::exists(copy) && fs::equivalent(studyPath, copy)) return false;  // planned in place
+  for (bool merged : {false, true}) {
+    const bool changed = writeIfChanged(copy, standaloneStudyText(st, studyPath, merged));
+    try {
+      if (sameStudy(st, loadStudy(copy.string()))) return changed;
+    } catch (const StudyError&) {
+    }
+  }
+  throw std::runtime_error(copy.string() + ": the copy of " + studyPath + " does not give the same runs (a drumseg bug)");
 }
 
 std::string selfExecutable() {
@@ -110,12 +187,19 @@ PlanResult planStudy(const std::string& studyPath, const fs::path& outDirIn, con
   for (const RunSpec* bed : st.beds()) note(outDir / "beds" / (bed->bedId + ".yaml"), canonicalBedText(*bed));
   std::ostringstream csv;
   csv << "run_id,bed_id,label,rpm,paper_rpm,volume_ratio,froude,particles,frames,steps\n";
+  // What the runs run, grouped by their frames (steps differ with the speed): runs, first, last step count.
+  std::vector<std::pair<std::string, std::array<std::int64_t, 3>>> schedules;
   for (const RunSpec& r : st.runs) {
     const fs::path dir = runDirectory(outDir, r.id);
     note(dir / "params.yaml", canonicalRunText(r));
     note(dir / "analysis.yaml", canonicalAnalysisText(r));
     const auto [nBig, nSmall] = beadCounts(r.sim, r.fill);
     const FrameSchedule s = frameSchedule(r);
+    const std::string frames = s.describeFrames();
+    const std::int64_t steps = s.totalSteps();
+    auto g = std::find_if(schedules.begin(), schedules.end(), [&](const auto& x) { return x.first == frames; });
+    if (g == schedules.end()) g = schedules.insert(g, {frames, {0, steps, steps}});
+    g->second = {g->second[0] + 1, std::min(g->second[1], steps), std::max(g->second[2], steps)};
     csv << r.id << "," << r.bedId << ",\"" << r.label << "\"," << formatNumber(r.sim.drum.rpm) << ","
         << formatNumber(r.paperRpm) << "," << formatNumber(r.fill.volumeRatio) << "," << formatNumber(r.froudeNumber())
         << "," << nBig + nSmall << "," << s.frames << "," << s.totalSteps() << "\n";
@@ -129,7 +213,7 @@ PlanResult planStudy(const std::string& studyPath, const fs::path& outDirIn, con
 
   // study.mk
   const std::string drumseg = options.drumsegPath.empty() ? selfExecutable() : options.drumsegPath;
-  const std::string studyAbs = fs::absolute(studyPath).lexically_normal().string();
+  if (writeStudyCopy(st, studyPath, outDir)) res.written.push_back((outDir / "study.yaml").string());
   std::ostringstream mk;
   mk << "# Generated by `drumseg plan " << studyPath << "`: one target per bed, run, analysis and the figure set.\n"
      << "# Do not edit; change the study file and plan again (unchanged runs keep their files).\n"
@@ -138,8 +222,9 @@ PlanResult planStudy(const std::string& studyPath, const fs::path& outDirIn, con
      << "# ends with the status table, exit != 0 if any failed.\n\n"
      << "DRUMSEG ?= " << drumseg << "\n"
      << "SELF := $(lastword $(MAKEFILE_LIST))\n"
-     << "D := " << outDir.string() << "\n"
-     << "STUDY_FILE := " << studyAbs << "\n\n"
+     << "# This folder, wherever it is now (a copy runs in its own place), and its own copy of the study.\n"
+     << "D := $(abspath $(dir $(SELF)))\n"
+     << "STUDY_FILE := $(D)/study.yaml\n\n"
      << ".PHONY: all outputs beds runs analysis figures\n"
      << "all:\n"
      << "\t@$(MAKE) --no-print-directory -k -f $(SELF) outputs; rc=$$?; \\\n"
@@ -205,11 +290,24 @@ PlanResult planStudy(const std::string& studyPath, const fs::path& outDirIn, con
     << " settling the beds\n  engine speed " << c.particleStepsPerCoreSecond << " particle-steps/s per core, "
     << c.speedSource << "\n  estimate: " << c.coreHours() << " core-hours (" << formatDuration(c.coreHours() * 3600 / 2)
     << " wall on 2 cores with make -j2)\n";
+  for (const auto& [frames, n] : schedules)
+    o << "  " << n[0] << (n[0] == 1 ? " run: " : " runs: ") << frames << ", " << n[1]
+      << (n[1] == n[2] ? std::string() : " to " + std::to_string(n[2])) << " steps" << (n[0] == 1 ? "\n" : " each\n");
   console << o.str();
   return res;
 }
 
 std::vector<RunState> studyStatus(const StudySpec& study, const fs::path& outDir) {
+  if (!fs::exists(outDir / "study.mk"))
+    throw StudyError(outDir.string() + ": study '" + study.name + "' is not planned here (no study.mk); plan it with: drumseg plan " +
+                     study.sourceFile + " --out " + outDir.string());
+  auto number = [](std::map<std::string, std::string>& kv, const std::string& key, double fallback) {
+    try {
+      return kv.count(key) ? std::stod(kv[key]) : fallback;
+    } catch (const std::exception&) {
+      return fallback;  // a status cut short (recorded in place on a full disk)
+    }
+  };
   std::vector<RunState> out;
   for (const RunSpec& r : study.runs) {
     RunState s;
@@ -225,12 +323,16 @@ std::vector<RunState> studyStatus(const StudySpec& study, const fs::path& outDir
       std::string why = slurp(dir / "failed");
       while (!why.empty() && why.back() == '\n') why.pop_back();
       s.detail = why;
+    } else if (kv.count("state") && kv["state"] == "failed") {
+      // No `failed` marker could be made (a full disk): the run wrote its failure over its status.
+      s.state = "failed";
+      s.detail = kv["message"];
     } else if (kv.count("state") && kv["state"] == "running") {
-      s.fraction = std::stod(kv["fraction"]);
-      s.eta_s = std::stod(kv["eta_s"]);
-      const pid_t pid = static_cast<pid_t>(std::stol(kv["pid"]));
-      const bool alive = ::kill(pid, 0) == 0 || errno == EPERM;
-      const double age = static_cast<double>(std::time(nullptr) - std::stol(kv["updated"]));
+      s.fraction = number(kv, "fraction", 0);
+      s.eta_s = number(kv, "eta_s", -1);
+      const pid_t pid = static_cast<pid_t>(number(kv, "pid", 0));
+      const bool alive = pid > 0 && (::kill(pid, 0) == 0 || errno == EPERM);
+      const double age = static_cast<double>(std::time(nullptr)) - number(kv, "updated", 0);
       if (alive && age < 600) {
         s.state = "running";
       } else {

@@ -7,6 +7,9 @@
 // Runs depend on their bed and params.yaml; analyses on run.h5 and analysis.yaml. Files are
 // rewritten only when their content changes, so editing one value reruns only what depends
 // on it. DIR/runs.csv lists every run with its labels (id, rpm, paper_rpm, volume ratio, Fr).
+// study.mk names its folder from its own place ($(dir $(lastword $(MAKEFILE_LIST)))) and the
+// study by the folder's own copy DIR/study.yaml (an `extends` chain resolved into one file), so
+// a copied output folder runs on its own, in its new place.
 #pragma once
 
 #include <filesystem>
@@ -61,6 +64,8 @@ struct RunState {
   double eta_s = -1;
   std::string detail;  // the failure reason, or "bed pending", ...
 };
+// Throws StudyError, with the plan command, when `outDir` holds no study.mk (never planned).
+// A run whose status says failed (no room for its `failed` marker) is failed.
 std::vector<RunState> studyStatus(const StudySpec& study, const std::filesystem::path& outDir);
 std::string formatStatusTable(const std::vector<RunState>& states);
 

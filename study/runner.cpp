@@ -36,11 +36,30 @@ std::uint64_t fnvBytes(const std::uint8_t* p, std::size_t n) {
 void atomicWrite(const fs::path& path, const std::string& bytes) { writeTextAtomic(path, bytes); }
 
 std::string readAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + path.string());
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw fileError("read", path, errno);
+  std::string out;
+  char buf[1 << 16];
+  for (;;) {
+    const ssize_t r = ::read(fd, buf, sizeof buf);
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) {
+      const int err = errno;
+      ::close(fd);
+      throw fileError("read", path, err);
+    }
+    if (r == 0) break;
+    out.append(buf, static_cast<std::size_t>(r));
+  }
+  ::close(fd);
+  return out;
+}
+
+// Removes `path` if it is there; a failure other than "not there" names the path and why.
+void removeFile(const fs::path& path) {
+  std::error_code ec;
+  fs::remove(path, ec);
+  if (ec) throw fileError("remove", path, ec.value());
 }
 
 std::string hostName() {
@@ -52,7 +71,13 @@ std::string hostName() {
 // Appends to log.txt and echoes to the console.
 class RunLog {
  public:
-  RunLog(const fs::path& path, std::ostream& console) : out_(path, std::ios::app), console_(console) {}
+  RunLog(const fs::path& path, std::ostream& console) : console_(console) {
+    // Opened once with open(2) for its errno: an ofstream that cannot open says nothing.
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (fd < 0) throw fileError("append to", path, errno);
+    ::close(fd);
+    out_.open(path, std::ios::app);
+  }
   void line(const std::string& s) {
     const std::string l = utcNow() + "  " + s + "\n";
     out_ << l << std::flush;
@@ -128,13 +153,46 @@ bool decode(const std::string& s, Checkpoint& c) {
   return true;
 }
 
+// The message comes second: a failure recorded in place on a full disk may be cut short.
+std::string statusText(const std::string& state, std::int64_t frame, std::int64_t frames, double fraction,
+                       double eta_s, double rate, std::string message) {
+  for (char& c : message)
+    if (c == '\n') c = ' ';
+  std::ostringstream s;
+  s << "state " << state << "\nmessage " << message << "\nframe " << frame << "\nframes " << frames << "\nfraction "
+    << fraction << "\neta_s " << eta_s << "\nparticle_steps_per_s " << rate << "\npid " << ::getpid() << "\nupdated "
+    << std::time(nullptr) << "\n";
+  return s.str();
+}
+
 void writeStatus(const fs::path& dir, const std::string& state, std::int64_t frame, std::int64_t frames,
                  double fraction, double eta_s, double rate, const std::string& message) {
-  std::ostringstream s;
-  s << "state " << state << "\nframe " << frame << "\nframes " << frames << "\nfraction " << fraction << "\neta_s "
-    << eta_s << "\nparticle_steps_per_s " << rate << "\npid " << ::getpid() << "\nupdated "
-    << std::time(nullptr) << "\nmessage " << message << "\n";
-  atomicWrite(dir / "status", s.str());
+  atomicWrite(dir / "status", statusText(state, frame, frames, fraction, eta_s, rate, message));
+}
+
+// The status of a failed run: atomically, or, where that cannot be (a full disk), the existing
+// status file rewritten in place. Returns why neither worked, or "".
+std::string recordFailedStatus(const fs::path& dir, const std::string& text) {
+  std::string why;
+  try {
+    atomicWrite(dir / "status", text);
+    return "";
+  } catch (const std::exception& e) {
+    why = e.what();
+  }
+  std::error_code ec;
+  if (!fs::exists(dir / "status", ec)) return why;
+  try {
+    overwriteInPlace(dir / "status", text);
+    return "";
+  } catch (const std::exception& e) {
+    return why + "; " + e.what();
+  }
+}
+
+// What atomicWrite leaves when a process dies between its open and its rename.
+void removeStaleTmpFiles(const fs::path& dir) {
+  for (const char* f : {"failed.tmp", "status.tmp", "checkpoint.bin.tmp", "run.h5.tmp"}) removeFile(dir / f);
 }
 
 SimParams bedParams(const RunSpec& r) {
@@ -155,15 +213,41 @@ std::string utcNow() {
 }
 
 std::int64_t FrameSchedule::stepOfFrame(std::int64_t k) const {
-  return std::llround(static_cast<double>(k) * stepsPerFrame);
+  return std::min<std::int64_t>(std::llround(static_cast<double>(k) * stepsPerFrame), endStep);
+}
+
+std::string FrameSchedule::describe() const { return describeFrames() + ", " + std::to_string(totalSteps()) + " steps"; }
+
+std::string FrameSchedule::describeFrames() const {
+  auto g = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.6g", v);
+    return std::string(b);
+  };
+  std::string s = g(static_cast<double>(endStep) / stepsPerRevolution) + " revolutions, " + std::to_string(frames) +
+                  " frames (every " + g(1.0 / framesPerRevolution) + " revolution";
+  if (partialLastFrame)
+    s += ", the last " + g(static_cast<double>(endStep - stepOfFrame(frames - 2)) / stepsPerRevolution) +
+         " after the one before";
+  return s + ")";
 }
 
 FrameSchedule frameSchedule(const RunSpec& r) {
   FrameSchedule s;
   // One revolution takes 60 / rpm seconds.
   s.stepsPerRevolution = 60.0 / (r.sim.drum.rpm * r.sim.integration.dt_s);
+  s.framesPerRevolution = r.run.framesPerRevolution;
   s.stepsPerFrame = s.stepsPerRevolution / r.run.framesPerRevolution;
-  s.frames = std::llround(r.run.revolutions * r.run.framesPerRevolution) + 1;
+  // Whole frame intervals; a product meant whole (0.3 x 20 = 6.000000000000001) counts as whole.
+  const double intervals = r.run.revolutions * r.run.framesPerRevolution;
+  const auto whole = static_cast<std::int64_t>(std::floor(intervals + 1e-9 * std::max(1.0, intervals)));
+  s.endStep = std::llround(r.run.revolutions * s.stepsPerRevolution);
+  s.frames = whole + 1;
+  // The rest of the revolutions asked, if it is a step or more: one shorter frame at the end.
+  if (s.endStep > std::llround(static_cast<double>(whole) * s.stepsPerFrame)) {
+    ++s.frames;
+    s.partialLastFrame = true;
+  }
   s.checkpointEvery = std::max<std::int64_t>(1, std::llround(r.run.checkpointEveryRevolutions * r.run.framesPerRevolution));
   return s;
 }
@@ -249,6 +333,7 @@ RunOutcome executeRun(const std::string& paramsPath, const RunOptions& options, 
   const fs::path outDir = dir.parent_path().parent_path();
   const fs::path h5Path = dir / "run.h5", journalPath = dir / "frames.journal", ckptPath = dir / "checkpoint.bin";
   RunLog log(dir / "log.txt", console);
+  removeStaleTmpFiles(dir);
   if (fs::exists(h5Path)) {
     // Same id, so the same trajectory: only a label or the study name changed. Mark run.h5
     // current so make does not ask again.
@@ -256,13 +341,24 @@ RunOutcome executeRun(const std::string& paramsPath, const RunOptions& options, 
     log.line("run " + spec.id + ": already complete (" + h5Path.string() + ")");
     return RunOutcome::Done;
   }
-  fs::remove(dir / "failed");
+  removeFile(dir / "failed");
   const FrameSchedule sched = frameSchedule(spec);
   std::int64_t frame = 0;  // next frame to write
+  // The reason goes to the console and the log first, then to `failed` (small, tried first)
+  // and the status; on a full disk, where neither can be made anew, the status file is
+  // rewritten in place, and `drumseg status` reads the failure from it.
   auto fail = [&](const std::string& why) {
     log.line("run " + spec.id + ": FAILED: " + why);
-    atomicWrite(dir / "failed", why + "\n");
-    writeStatus(dir, "failed", frame, sched.frames, 0, 0, 0, why);
+    std::string markerError;
+    try {
+      atomicWrite(dir / "failed", why + "\n");
+    } catch (const std::exception& e) {
+      markerError = e.what();
+    }
+    const std::string statusError = recordFailedStatus(dir, statusText("failed", frame, sched.frames, 0, 0, 0, why));
+    if (!markerError.empty() && !statusError.empty())
+      log.line("run " + spec.id + ": the failure could not be recorded in " + dir.string() + " (" + markerError +
+               "; " + statusError + "); its reason is the FAILED line above");
     return RunOutcome::Failed;
   };
   try {
@@ -311,25 +407,23 @@ RunOutcome executeRun(const std::string& paramsPath, const RunOptions& options, 
         ck.resumed = utcNow() + " restarted from the bed (no usable checkpoint)";
       log.line("run " + spec.id + " (" + spec.label + "): " + std::to_string(sim.particleCount()) + " beads, " +
                formatNumber(spec.sim.drum.rpm) + " rpm (paper " + formatNumber(spec.paperRpm) + " rpm, Fr " +
-               formatNumber(spec.froudeNumber()) + "), " + formatNumber(spec.run.revolutions) + " revolutions, " +
-               std::to_string(sched.frames) + " frames, " + std::to_string(sched.totalSteps()) + " steps of " +
+               formatNumber(spec.froudeNumber()) + "), " + sched.describe() + " of " +
                formatNumber(spec.sim.integration.dt_s) + " s");
     }
     sim.setRpm(spec.sim.drum.rpm);
     const std::size_t n = sim.particleCount();
     const std::size_t rec = recordBytes(n);
     // Cut the journal back to the checkpoint's frames (a kill may have left more, or half a one).
-    {
-      if (!resumed) fs::remove(journalPath);
-      std::ofstream touch(journalPath, std::ios::app | std::ios::binary);
-    }
-    fs::resize_file(journalPath, static_cast<std::uintmax_t>(frame) * rec);
-    int jfd = ::open(journalPath.c_str(), O_WRONLY | O_APPEND);
-    if (jfd < 0) return fail("cannot open " + journalPath.string() + ": " + std::strerror(errno));
+    if (!resumed) removeFile(journalPath);
+    const bool journalThere = fs::exists(journalPath);
+    int jfd = ::open(journalPath.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (jfd < 0) return fail(fileError(journalThere ? "open" : "create", journalPath, errno).what());
     struct Closer {
       int fd;
       ~Closer() { ::close(fd); }
     } closer{jfd};
+    if (::ftruncate(jfd, static_cast<off_t>(frame) * static_cast<off_t>(rec)) != 0)
+      return fail(fileError("cut back", journalPath, errno).what());
 
     const double dt = spec.sim.integration.dt_s;
     const double revPerStep = dt * spec.sim.drum.rpm / 60.0;
@@ -346,8 +440,7 @@ RunOutcome executeRun(const std::string& paramsPath, const RunOptions& options, 
       for (int a = 0; a < 3; ++a)
         for (std::size_t i = 0; i < n; ++i)
           for (int c = 0; c < 3; ++c) *f++ = static_cast<float>((*arrays[a])[i][c]);
-      if (::write(jfd, buf.data(), rec) != static_cast<ssize_t>(rec))
-        throw std::runtime_error("cannot append to " + journalPath.string() + ": " + std::strerror(errno));
+      appendAll(jfd, buf.data(), rec, journalPath);
     };
 
     Progress progress(static_cast<double>(n), sched.totalSteps(), dt, spec.sim.drum.rpm, options.progressBar,
@@ -439,10 +532,15 @@ RunOutcome executeRun(const std::string& paramsPath, const RunOptions& options, 
     prov.endTime = utcNow();
     prov.resumed = ck.resumed;
     prov.threads = sim.threads();  // integration.threads resolved (0 = all cores)
-    std::ifstream journal(journalPath, std::ios::binary);
-    writeRunFile(h5Path.string(), meta, prov, static_cast<std::size_t>(sched.frames), [&](std::size_t, FrameRecord& r) {
-      journal.read(buf.data(), static_cast<std::streamsize>(rec));
-      if (!journal) throw std::runtime_error(journalPath.string() + ": fewer frames than expected");
+    const int rfd = ::open(journalPath.c_str(), O_RDONLY | O_CLOEXEC);
+    if (rfd < 0) return fail(fileError("read", journalPath, errno).what());
+    struct Closer readCloser{rfd};
+    writeRunFile(h5Path.string(), meta, prov, static_cast<std::size_t>(sched.frames), [&](std::size_t i, FrameRecord& r) {
+      const ssize_t got = ::pread(rfd, buf.data(), rec, static_cast<off_t>(i) * static_cast<off_t>(rec));
+      if (got < 0) throw fileError("read", journalPath, errno);
+      if (static_cast<std::size_t>(got) != rec)
+        throw std::runtime_error(journalPath.string() + ": fewer frames than expected (frame " + std::to_string(i) +
+                                 " of " + std::to_string(sched.frames) + " is missing)");
       JournalHeader jh;
       std::memcpy(&jh, buf.data(), sizeof jh);
       r.step = jh.step;
@@ -456,8 +554,7 @@ RunOutcome executeRun(const std::string& paramsPath, const RunOptions& options, 
       r.velocity.assign(f + 3 * n, f + 6 * n);
       r.angularVelocity.assign(f + 6 * n, f + 9 * n);
     });
-    journal.close();
-    fs::remove(journalPath);
+    removeFile(journalPath);
     // The final state stays as checkpoint.bin, so a longer run could continue from it.
     ck.frames = sched.frames;
     ck.state = sim.checkpoint();

@@ -9,7 +9,8 @@
 //   DIR/runs/<id>/status    one-line-per-field progress, rewritten at every frame
 //   DIR/runs/<id>/checkpoint.bin   last checkpoint (engine state + frame count), atomic
 //   DIR/runs/<id>/frames.journal   raw frames written so far (deleted when run.h5 is complete)
-//   DIR/runs/<id>/failed    present when the run failed; holds the reason
+//   DIR/runs/<id>/failed    present when the run failed; holds the reason (on a disk too full
+//                           for it, the reason is written over `status` instead: state failed)
 //
 // A run restarts from its last checkpoint: the journal is cut back to the frames at that
 // checkpoint and the engine state restored, so the finished run.h5 holds bitwise the same
@@ -57,18 +58,28 @@ enum class RunOutcome { Done, Failed, Stopped };
 
 // Runs DIR/runs/<id>/params.yaml to completion (or resumes it); its bed must exist. A health
 // failure or an I/O error writes `failed` and log lines with the message and returns Failed,
-// keeping the last good checkpoint. Bad parameters throw StudyError.
+// keeping the last good checkpoint. Bad parameters throw StudyError; a log.txt that cannot be
+// opened throws std::runtime_error naming it and why (nothing could record a failure there).
+// File errors name the file and the system's reason ("cannot create X: Permission denied").
 RunOutcome executeRun(const std::string& paramsPath, const RunOptions& options, std::ostream& console);
 
 // Frame schedule of a run: frame k at run step round(k * stepsPerFrame), with
-// stepsPerFrame = 60 / (rpm * dt * framesPerRevolution).
+// stepsPerFrame = 60 / (rpm * dt * framesPerRevolution). When run.revolutions is not a whole
+// number of frames, a last, shorter frame ends the run at the revolutions asked (endStep).
 struct FrameSchedule {
   double stepsPerRevolution = 0;
   double stepsPerFrame = 0;
+  int framesPerRevolution = 0;
   std::int64_t frames = 0;           // frames written, frame 0 included
   std::int64_t checkpointEvery = 1;  // frames between checkpoints
+  std::int64_t endStep = INT64_MAX;  // run step of the last frame: round(revolutions * stepsPerRevolution)
   std::int64_t stepOfFrame(std::int64_t k) const;
+  bool partialLastFrame = false;     // the last frame comes less than stepsPerFrame after the one before
   std::int64_t totalSteps() const { return stepOfFrame(frames - 1); }
+  // "1.03 revolutions, 12 frames (every 0.1 revolution, the last 0.03 after the one before), 386250 steps":
+  // what is run, as the log and the plan state it; describeFrames() is the text before ", N steps".
+  std::string describe() const;
+  std::string describeFrames() const;
 };
 FrameSchedule frameSchedule(const RunSpec& run);
 

@@ -3,6 +3,7 @@
 // plan writes study.mk and rewrites files only when their content changes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <sstream>
 
 #include "study/h5.h"
@@ -192,11 +193,13 @@ TEST(Plan, WritesMakeTargetsAndRewritesOnlyChangedFiles) {
   EXPECT_NE(log.str().find("core-hours"), std::string::npos);
   // The same study again: nothing rewritten.
   EXPECT_TRUE(plan(d, "o", log).written.empty());
-  // One analysis value edited: only the analysis.yaml files change.
+  // One analysis value edited: only the analysis.yaml files change (and the folder's copy of the study).
   writeText(d.file("tiny.yaml"), std::string(kTiny) + "  fill.volume_ratio: [1, 1/2]\nanalysis: {cell_size_m: 0.002}\n");
   const PlanResult p3 = plan(d, "o", log);
-  ASSERT_EQ(p3.written.size(), 2u);
-  for (const auto& w : p3.written) EXPECT_NE(w.find("analysis.yaml"), std::string::npos) << w;
+  ASSERT_EQ(p3.written.size(), 3u);
+  for (const auto& w : p3.written)
+    EXPECT_TRUE(w.find("analysis.yaml") != std::string::npos || w == (p3.outDir / "study.yaml").string()) << w;
+  EXPECT_EQ(std::count(p3.written.begin(), p3.written.end(), (p3.outDir / "study.yaml").string()), 1);
 }
 
 }  // namespace
