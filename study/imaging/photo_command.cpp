@@ -226,7 +226,7 @@ std::string splitClassesOnTheWholeDrum(const GrayImage& gray, const DrumCircle& 
     checkSpotOptions(spots);
     return "from the picture's " + std::to_string(c.areas) + " bright areas";
   } catch (const std::exception&) {
-    return "(the paper's; the bright areas do not form two sizes)";
+    return "as in the paper: the bright areas do not form two sizes";
   }
 }
 

@@ -176,6 +176,41 @@ TEST(BrightSpots, DetectsTheDrumFromItsRim) {
             std::string::npos);
 }
 
+// A drum drawn by pixel centres: background 14, back plate 30 inside radius rIn, rim 100 from
+// rIn to rOut, and a bright bed (150) inside the drum below y = cy - bedTop (y down).
+GrayImage drawnDrum(int w, int h, double cx, double cy, double rIn, double rOut, double bedTop) {
+  GrayImage g = blank(w, h, 14);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const double d = std::hypot(x + 0.5 - cx, y + 0.5 - cy);
+      if (d < rIn) set(g, x, y, y + 0.5 > cy - bedTop ? 150 : 30);
+      else if (d < rOut) set(g, x, y, 100);
+    }
+  }
+  return g;
+}
+
+// The rim wider than the margin leaves the frame at the top and the bottom (as in the ci
+// study's render): the inner edge is still seen; the old finder fitted the outer edge (90 px)
+// and, with no upper-half rim width to measure, returned it.
+TEST(BrightSpots, FindsTheDrumFromTheRimsInnerEdgeWhereTheRimLeavesTheFrame) {
+  const GrayImage g = drawnDrum(200, 150, 100, 75, 70, 90, 0.0);
+  const DrumCircle drum = imaging::detectDrum(g, "cut_rim");
+  EXPECT_NEAR(drum.centreX_px, 100.0, 0.5);
+  EXPECT_NEAR(drum.centreY_px, 75.0, 0.5);
+  EXPECT_NEAR(drum.radius_px, 70.0, 0.7);
+}
+
+// A bed up to half a radius above the centre hides the inner edge over 240 degrees: too little
+// to fit, so the outer edge minus the rim's width (15 px, from the upper rays) is used.
+TEST(BrightSpots, FallsBackOnTheOuterEdgeWhenTheInnerEdgeIsMostlyHidden) {
+  const GrayImage g = drawnDrum(240, 220, 120, 110, 80, 95, 40.0);
+  const DrumCircle drum = imaging::detectDrum(g, "full_drum");
+  EXPECT_NEAR(drum.centreX_px, 120.0, 0.5);
+  EXPECT_NEAR(drum.centreY_px, 110.0, 0.5);
+  EXPECT_NEAR(drum.radius_px, 80.0, 0.7);
+}
+
 TEST(BrightSpots, CalibrationOnA150PxWindowSeparatesTheTwoSizes) {
   const RenderedBed& r = renderedBed();
   const GrayImage gray = imaging::toGray(r.photo);

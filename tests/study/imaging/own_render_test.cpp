@@ -93,11 +93,18 @@ std::vector<std::string> indexRow(const fs::path& file) {
   return out;
 }
 
-void expectDefaultPipelineReads(const Published& p, const std::string& name) {
+// Returns the line `drumseg photo` printed.
+std::string expectDefaultPipelineReads(const Published& p, const std::string& name) {
   const fs::path out = scratch() / (name + "_out");
-  ASSERT_EQ(imaging::photoCommand({p.file.string(), "--out", out.string()}), 0);
+  ::testing::internal::CaptureStdout();
+  const int rc = imaging::photoCommand({p.file.string(), "--out", out.string()});
+  const std::string printed = ::testing::internal::GetCapturedStdout();
+  EXPECT_EQ(rc, 0);
   const auto row = indexRow(out / (name + "_index.csv"));
-  ASSERT_EQ(row.size(), 15u);
+  if (row.size() != 15u) {
+    ADD_FAILURE() << name << "_index.csv: " << row.size() << " columns";
+    return printed;
+  }
   const double k = p.scale;
   const auto& drum = p.truth.drum;
   // The drum circle within 2 px of the truth, and within 1% of the radius.
@@ -115,12 +122,18 @@ void expectDefaultPipelineReads(const Published& p, const std::string& name) {
             << " px\n";
   EXPECT_NEAR(big, t.trueBig, 0.1 * t.trueBig);
   EXPECT_NEAR(small, t.trueSmall, 0.1 * t.trueSmall);
+  return printed;
 }
 
 // The ci study's drum (15 mm): 180x288 px, enlarged 4x to 1152x720; the rim (18 px, 72 px
 // enlarged) leaves the frame at the top and the bottom.
 TEST(OwnRender, DefaultPhotoOptionsReadTheCiStudysPublishedRender) {
-  expectDefaultPipelineReads(publish(0.015, 0.004, "ci_render"), "ci_render");
+  const std::string printed =
+      expectDefaultPipelineReads(publish(0.015, 0.004, "ci_render"), "ci_render");
+  // Highlights of ~256 px (big) and ~64 px (small): the boundary from the picture's own areas.
+  EXPECT_NE(printed.find("threshold 215, big >= 128 px from the picture's 319 bright areas)"),
+            std::string::npos)
+      << printed;
 }
 
 // The reduced study's drum (20 mm): 240x384 px, enlarged 3x to 1152x720; the rim leaves the
