@@ -1760,6 +1760,11 @@ void Simulation::restore(const std::vector<std::uint8_t>& bytes) {
   requireFinite("spring", t.hist);
   requireFinite("gravity", t.gravity);
   if (!std::isfinite(t.time_s) || !std::isfinite(t.angle_rad)) badCheckpoint("time or drum angle is not finite");
+  // Gravity (tests turn it) kicks every bead each step: the same bound as a bead's speed.
+  const double g = std::sqrt(t.gravity[0] * t.gravity[0] + t.gravity[1] * t.gravity[1] + t.gravity[2] * t.gravity[2]);
+  const double dt = t.params.integration.dt_s;
+  if (!(g * dt * dt <= 2.0 * t.params.drum.radius_m))
+    badCheckpoint("gravity of " + fmt(g) + " m/s^2 moves a bead across the drum in one step of " + fmt(dt) + " s");
   const RestoredParticles particles{pr, vel, frc, np};
   checkParticles(particles, t.params, t.species, t.idOf);
   checkDynamics(particles, t.params, t.mass, t.invMass, t.invInertia);

@@ -82,6 +82,15 @@ TEST(CheckpointRestore, RefusesASpeedThatCrossesTheDrumInOneStep) {
   EXPECT_NE(restoreError(b).find("m/s crosses the drum (0.024 m) in one step of 2e-05 s"), std::string::npos);
 }
 
+TEST(CheckpointRestore, RefusesAGravityThatCrossesTheDrumInOneStep) {
+  std::vector<std::uint8_t> b = steppedCheckpoint();
+  // gravity[3] sits after rpm, step, time and angle, before rebuilds and flags.
+  const std::size_t gravityAt = dataOffset(b, kPosRadius) - 8 - 1 - 8 - 24;
+  const double g[3] = {0.0, 0.0, 1e140};
+  std::memcpy(b.data() + gravityAt, g, sizeof g);
+  EXPECT_EQ(restoreError(b), "checkpoint: gravity of 1e+140 m/s^2 moves a bead across the drum in one step of 2e-05 s");
+}
+
 TEST(CheckpointRestore, RefusesAMassThatDoesNotFollowFromTheRadius) {
   std::vector<std::uint8_t> b = steppedCheckpoint();
   poke(b, kInvMass, 5, 1e30);
