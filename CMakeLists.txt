@@ -17,6 +17,9 @@ option(DRUMSEG_WERROR "Treat warnings as errors" OFF)
 option(DRUMSEG_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(DRUMSEG_NATIVE "Optimise for the build machine's CPU (-march=native)" OFF)
 option(DRUMSEG_TESTS "Build the GoogleTest suite" ON)
+# libFuzzer targets (tests/fuzz): only in a build folder of its own configured with clang
+# (CC=clang CXX=clang++, `make fuzz` makes build-fuzz); every library is then instrumented.
+option(DRUMSEG_FUZZ "Build the libFuzzer targets (clang), every library instrumented" OFF)
 
 add_compile_options(-Wall -Wextra)
 # Reproducible floating point across builds: no fused multiply-add contraction.
@@ -30,6 +33,15 @@ if(DRUMSEG_SANITIZE)
 endif()
 if(DRUMSEG_NATIVE)
   add_compile_options(-march=native)
+endif()
+if(DRUMSEG_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "DRUMSEG_FUZZ needs clang (CC=clang CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  # A UBSan report stops the target like a crash (it is a finding, not a warning).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 # Provenance compiled into the study library (HDF5 parameters/provenance).
@@ -61,4 +73,7 @@ if(DRUMSEG_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+if(DRUMSEG_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -5,6 +5,7 @@
 #   make paper           the full paper study (studies/paper.yaml)
 #   make bed STUDY=...   only the settled beds of a study
 #   make bench           engine speed (particle-steps/s), beside LAMMPS on the same drum
+#   make fuzz            libFuzzer targets (clang, build-fuzz/), FUZZ_SECONDS each (default 60)
 #   make clean           remove build/ (out/ is kept; `make distclean` removes it too)
 # The runs of a study go one per core (make -jN: N at a time).
 
@@ -17,7 +18,7 @@ NPROC  := $(shell nproc 2>/dev/null || echo 2)
 # Runs are single-threaded: without -j the study runs one per core anyway (make -jN overrides).
 STUDY_JOBS = $(if $(findstring -j,$(MAKEFLAGS)),,-j$(NPROC))
 
-.PHONY: all deps configure build test study paper bed bench status clean distclean
+.PHONY: all deps configure build test study paper bed bench fuzz status clean distclean
 
 all: study
 
@@ -56,6 +57,13 @@ paper:
 bench: build
 	@.setup/deps.sh bench
 	.bench/run.sh $(DRUMSEG)
+
+# Each fuzz target for FUZZ_SECONDS from its seed and regression corpora; a finding fails and
+# its input is written to out/fuzz/<target>/ (tests/fuzz/README.md).
+FUZZ_SECONDS ?= 60
+fuzz:
+	@.setup/deps.sh fuzz
+	FUZZ_SECONDS=$(FUZZ_SECONDS) tests/fuzz/run.sh
 
 clean:
 	rm -rf $(BUILD)

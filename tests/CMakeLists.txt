@@ -21,6 +21,10 @@ if(TARGET drumseg_render_gl)
     drumseg_imaging_obj drumseg_analysis_obj drumseg_render)
   drumseg_test_binary(study_tests study drumseg_render_gl ${OSMESA_LIBRARY} drumseg_study)
   # The end-to-end test runs the drumseg command itself.
+  # The fuzz targets' entry functions, replayed over their corpora (study/fuzz_replay_test.cpp).
+  if(TARGET study_tests)
+    target_sources(study_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_entries.cpp)
+  endif()
   if(TARGET study_tests AND TARGET drumseg)
     add_dependencies(study_tests drumseg)
   endif()

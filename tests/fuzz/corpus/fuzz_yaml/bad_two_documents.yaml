@@ -1,0 +1,3 @@
+study: a
+---
+study: b

@@ -1,0 +1,3 @@
+study: [1, 2]
+drum: 7
+run: {frames_per_revolution: -3}

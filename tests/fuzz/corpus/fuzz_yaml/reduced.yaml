@@ -1,0 +1,68 @@
+# studies/reduced.yaml: the default `make`. All 7 paper speeds x 3 volume ratios, with the
+# paper's beads and contact law, in a drum small enough that `make` (with -j2) finishes in
+# under an hour on a 2-core machine.
+#
+# What was reduced, and why:
+#   - Drum radius 20 mm instead of 100 mm, faceplate spacing 4 mm (two big diameters) instead
+#     of 10 mm: about 1500-2600 beads per run instead of ~150k. The cost of a run is beads x
+#     steps, and the steps of a revolution grow as 1/rpm, so the slow speeds dominate.
+#   - Speeds Froude-scaled: drum.paper_rpm is the paper's speed and the simulated speed is
+#     rpm = paper_rpm x sqrt(0.1 / 0.02) (4.5 ... 179 rpm), so each run keeps the paper run's
+#     Froude number Fr = R omega^2 / g, hence its flow regime (slumping/rolling ... cataracting).
+#   - 3 revolutions per run (the paper: ten and more). The radial core forms within about one
+#     revolution (paper section 4.1), so the steady-state index is reached; the ten-revolution
+#     sun pattern of Fig. 5 is a paper-size result.
+#   - Settling capped at 1 s simulated per phase (the beds here settle in ~0.2 s).
+# Cost (printed by `drumseg plan`): 2.4e10 particle-steps in runs (+ at most 6e8 settling),
+# i.e. ~41 minutes on 2 cores at the assumed 5e6 particle-steps/s per core, ~30 minutes at the
+# 6.9e6 measured on a settled ci.yaml bed (engine of 2026-12-14, one thread); the slowest
+# single run (2 rpm, ratio 1: 2.0e6 steps x 2581 beads) takes ~13-17 minutes of that.
+study: reduced
+description: "7 speeds x 3 ratios, 40 x 4 mm drum, Froude-scaled speeds, 3 revolutions"
+
+drum:
+  radius_m: 0.02
+  length_m: 0.004
+  froude_reference_radius_m: 0.1
+
+beads:
+  big: {d_min_m: 1.6e-3, d_max_m: 2.0e-3}
+  small: {d_min_m: 0.8e-3, d_max_m: 0.9e-3}
+
+material:
+  density_kgpm3: 2500
+  restitution: 0.9
+  friction_particle: 0.4
+  friction_cylinder: 0.9
+  friction_faceplate: 0.4
+
+contact:
+  kn_Npm: 80           # as studies/paper.yaml; kt = 2/7 kn
+
+integration:
+  dt_s: 2.0e-5
+  threads: 1           # one core per run; make -j2 runs two at once
+  # The fast (cataracting) runs in a small drum see transient overlaps slightly above a quarter
+  # of a small radius with kn = 80 N/m; half a radius still catches a blow-up.
+  max_overlap_fraction: 0.5
+
+fill:
+  fill_fraction: 0.5
+  packing_fraction: 0.6
+  seed: 1
+  max_settle_time_s: 1.0
+
+run:
+  revolutions: 3
+  frames_per_revolution: 12
+  checkpoint_every_revolutions: 0.5
+
+analysis:
+  cell_size_m: 0.003   # ~13 cells across the drum, ~60 equivalent small beads per full cell
+  min_occupancy: 10
+  steady_state_revolutions: 1
+
+matrix:
+  # Slowest first, so make -j2 starts the longest runs first.
+  drum.paper_rpm: [2, 4, 8, 16, 32, 56, 80]
+  fill.volume_ratio: [1, 1/2, 1/3]
