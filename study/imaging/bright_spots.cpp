@@ -167,10 +167,44 @@ double offCircle(const DrumCircle& c, const Eigen::Vector2d& p) {
   return std::abs(std::hypot(p.x() - c.centreX_px, p.y() - c.centreY_px) - c.radius_px);
 }
 
+// Least squares on the points within `tolerance` of c, twice.
+DrumCircle refineCircle(const std::vector<Eigen::Vector2d>& points, DrumCircle c,
+                        double tolerance) {
+  std::vector<char> use(points.size(), 0);
+  for (int pass = 0; pass < 2; ++pass) {
+    int used = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      used += use[i] = offCircle(c, points[i]) <= tolerance;
+    }
+    if (used < 3) break;
+    c = kasaFit(points, use);
+  }
+  return c;
+}
+
+// The points within `tolerance` of c, and the angle their rays span: 360 degrees minus the
+// largest run of the 720 rays without one.
+void inlierSpan(const std::vector<Eigen::Vector2d>& points, const std::vector<int>& ray,
+                const DrumCircle& c, double tolerance, int& inliers, double& span_deg) {
+  std::vector<char> covered(720, 0);
+  inliers = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (offCircle(c, points[i]) <= tolerance) {
+      ++inliers;
+      covered[ray[i]] = 1;
+    }
+  }
+  int gap = 0, run = 0;
+  for (int r = 0; r < 2 * 720; ++r) {
+    run = covered[r % 720] ? 0 : run + 1;
+    gap = std::max(gap, std::min(run, 720));
+  }
+  span_deg = 0.5 * (720 - gap);
+}
+
 // The circle most points lie on, whatever the others do: RANSAC over circles through three
-// points at least 20 degrees of ray apart (fixed seed: deterministic), then least squares on the
-// points within `tolerance` of the best one, twice. Returns the inliers' count in `inliers` and
-// the angle they span (of the 720 rays' directions) in `span_deg`.
+// points at least 20 degrees of ray apart (fixed seed: deterministic), then refineCircle.
+// Returns the inliers' count in `inliers` and the angle they span in `span_deg`.
 DrumCircle robustCircle(const std::vector<Eigen::Vector2d>& points,
                         const std::vector<int>& ray, double tolerance, int& inliers,
                         double& span_deg) {
@@ -205,27 +239,44 @@ DrumCircle robustCircle(const std::vector<Eigen::Vector2d>& points,
     }
   }
   if (inliers < 3) return best;
-  std::vector<char> use(points.size(), 0);
-  for (int pass = 0; pass < 2; ++pass) {
-    for (int i = 0; i < n; ++i) use[i] = offCircle(best, points[i]) <= tolerance;
-    best = kasaFit(points, use);
-  }
-  std::vector<char> covered(720, 0);
+  best = refineCircle(points, best, tolerance);
+  inlierSpan(points, ray, best, tolerance, inliers, span_deg);
+  return best;
+}
+
+// A circle concentric with the outer edge's: the inner-edge points strictly inside it (by more
+// than `tolerance`) whose distances from its centre cluster most (the densest window of
+// 2 x tolerance); the radius is their mean distance.
+DrumCircle concentricCircle(const std::vector<Eigen::Vector2d>& points,
+                            const std::vector<int>& ray, const DrumCircle& outer,
+                            double tolerance, int& inliers, double& span_deg) {
   inliers = 0;
-  for (int i = 0; i < n; ++i) {
-    if (offCircle(best, points[i]) <= tolerance) {
-      ++inliers;
-      covered[ray[i]] = 1;
+  span_deg = 0;
+  const Eigen::Vector2d c(outer.centreX_px, outer.centreY_px);
+  std::vector<double> d;
+  for (const auto& p : points) {
+    const double r = (p - c).norm();
+    if (r < outer.radius_px - tolerance) d.push_back(r);
+  }
+  if (d.size() < 3) return {};
+  std::sort(d.begin(), d.end());
+  std::size_t bestFirst = 0, bestCount = 0;
+  for (std::size_t first = 0, last = 0; first < d.size(); ++first) {
+    while (last < d.size() && d[last] <= d[first] + 2.0 * tolerance) ++last;
+    if (last - first > bestCount) {
+      bestCount = last - first;
+      bestFirst = first;
     }
   }
-  // The span: 360 degrees minus the largest run of rays without an inlier.
-  int gap = 0, run = 0;
-  for (int r = 0; r < 2 * 720; ++r) {
-    run = covered[r % 720] ? 0 : run + 1;
-    gap = std::max(gap, std::min(run, 720));
+  DrumCircle fit = outer;
+  fit.radius_px = d[bestFirst + bestCount / 2];
+  inlierSpan(points, ray, fit, tolerance, inliers, span_deg);
+  double sum = 0;
+  for (const auto& p : points) {
+    if (offCircle(fit, p) <= tolerance) sum += (p - c).norm();
   }
-  span_deg = 0.5 * (720 - gap);
-  return best;
+  fit.radius_px = sum / std::max(1, inliers);
+  return fit;
 }
 
 }  // namespace
@@ -289,17 +340,35 @@ DrumCircle detectDrum(const GrayImage& gray, const std::string& source, int rimC
                              " gray levels; give --drum cx,cy,r");
   }
   const double tolerance = std::max(1.5, 0.004 * std::min(w, h));
-  // The inner edge, when a quarter of the rays and a half-turn of directions agree on it.
-  int nInner = 0;
-  double spanInner = 0;
-  DrumCircle fit = robustCircle(inner, innerRay, tolerance, nInner, spanInner);
-  if (nInner >= rays / 4 && spanInner >= 180.0) return fit;
+  int nOuter = 0, nInner = 0;
+  double spanOuter = 0, spanInner = 0;
+  DrumCircle fit = robustCircle(outer, outerRay, tolerance, nOuter, spanOuter);
+  const bool outerSeen = nOuter >= 90 && spanOuter >= 90.0;
+  if (outerSeen) {
+    // The rim's two edges are concentric: where the rim is dim, a noisy pixel at its outer edge
+    // would otherwise pass for an inner-edge point and pull a free fit off.
+    const DrumCircle in = concentricCircle(inner, innerRay, fit, tolerance, nInner, spanInner);
+    // Free of the outer edge's centre (which a dim part of the rim can shift) among the points
+    // near that circle, when they span a half-turn.
+    std::vector<Eigen::Vector2d> near;
+    std::vector<int> nearRay;
+    for (std::size_t i = 0; i < inner.size(); ++i) {
+      if (offCircle(in, inner[i]) > 4.0 * tolerance) continue;
+      near.push_back(inner[i]);
+      nearRay.push_back(innerRay[i]);
+    }
+    int nFree = 0;
+    double spanFree = 0;
+    const DrumCircle free = robustCircle(near, nearRay, tolerance, nFree, spanFree);
+    if (nFree >= rays / 4 && spanFree >= 180.0) return free;
+    if (nInner >= rays / 16 && spanInner >= 60.0) return in;
+  } else {
+    const DrumCircle in = robustCircle(inner, innerRay, tolerance, nInner, spanInner);
+    if (nInner >= rays / 4 && spanInner >= 180.0) return in;
+  }
   // Otherwise the outer edge minus the rim's width (the median run of rim pixels along the
   // upper-half rays, where the drum is usually empty).
-  int nOuter = 0;
-  double spanOuter = 0;
-  fit = robustCircle(outer, outerRay, tolerance, nOuter, spanOuter);
-  if (nOuter < 90 || spanOuter < 90.0) {
+  if (!outerSeen) {
     throw std::runtime_error(source + ": cannot find the drum rim: its inner edge is seen on " +
                              std::to_string(nInner) + " of 720 rays over " +
                              num(spanInner) + " degrees and its outer edge on " +

@@ -1,5 +1,6 @@
 #include "study/imaging/photo_command.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -209,22 +210,37 @@ Arguments parse(const std::vector<std::string>& args) {
 }
 
 // Without --big-area or --calibrate: the big/small boundary from the picture's own bright areas
-// inside the drum (splitAreaClasses), so that a picture at another scale than the paper's
+// inside the drum (splitAreaClasses), so that a picture at a finer scale than the paper's
 // 5.76 px/mm (an enlarged render, a closer camera) still reads both sizes. Where the areas do not
-// form two sizes, the paper's boundary (SpotOptions) stays. Returns how the boundary was chosen.
+// form two sizes, or split at or below the paper's boundary (SpotOptions, 9 px), that boundary
+// stays. Returns how the boundary was chosen.
 std::string splitClassesOnTheWholeDrum(const GrayImage& gray, const DrumCircle& drum,
                                        SpotOptions& spots, bool setSmallMinArea) {
   SpotOptions all = spots;
   all.smallMinArea_px = 1;
   all.bigMinArea_px = 2;
+  const std::vector<Detection> found = detectBrightSpots(gray, drum, all);
+  // Highlights are the brightest things in a bead photo (the paper's lamp saturates them); noise
+  // that just crosses the threshold on a bead's body would form a third, tiny size. The split
+  // uses the areas peaking in the upper half between the threshold and the brightest peak.
+  int brightest = 0;
+  for (const Detection& d : found) brightest = std::max(brightest, d.peakGray);
   std::vector<int> areas;
-  for (const Detection& d : detectBrightSpots(gray, drum, all)) areas.push_back(d.area_px);
+  for (const Detection& d : found) {
+    if (2 * d.peakGray >= spots.threshold + brightest) areas.push_back(d.area_px);
+  }
   try {
     const AreaClasses c = splitAreaClasses(areas, "", "");
+    // Never below the paper's boundary: at its 5.76 px/mm or finer a smaller highlight is a
+    // small bead, and a split lower down is one of small beads' sizes (dim or noisy ones).
+    if (c.bigMinArea_px <= spots.bigMinArea_px) {
+      return "as in the paper: the picture's brightest areas split at " +
+             std::to_string(c.bigMinArea_px) + " px, not above it";
+    }
     spots.bigMinArea_px = c.bigMinArea_px;
     if (setSmallMinArea) spots.smallMinArea_px = c.smallMinArea_px;
     checkSpotOptions(spots);
-    return "from the picture's " + std::to_string(c.areas) + " bright areas";
+    return "from the picture's " + std::to_string(c.areas) + " brightest areas";
   } catch (const std::exception&) {
     return "as in the paper: the bright areas do not form two sizes";
   }
@@ -241,8 +257,9 @@ std::string photoUsage() {
          "                        the rim)\n"
          "  --drum-radius-m R     drum radius in metres (default 0.1)\n"
          "  --threshold G         gray level of a bright pixel, 1-255 (default 215)\n"
-         "  --big-area A          bright areas of A px or more are big beads (default: the\n"
-         "                        split of the picture's own areas into two sizes, else 9)\n"
+         "  --big-area A          bright areas of A px or more are big beads (default: where\n"
+         "                        the picture's brightest areas split in two sizes, if above\n"
+         "                        9; else 9, the paper's at 5.76 px/mm)\n"
          "  --small-area A        bright areas below A px are noise (default: a quarter of\n"
          "                        the median small area, at least 1)\n"
          "  --max-area A          bright areas above A px are rejected (default 0 = none)\n"

@@ -201,11 +201,21 @@ TEST(BrightSpots, FindsTheDrumFromTheRimsInnerEdgeWhereTheRimLeavesTheFrame) {
   EXPECT_NEAR(drum.radius_px, 70.0, 0.7);
 }
 
-// A bed up to half a radius above the centre hides the inner edge over 240 degrees: too little
-// to fit, so the outer edge minus the rim's width (15 px, from the upper rays) is used.
-TEST(BrightSpots, FallsBackOnTheOuterEdgeWhenTheInnerEdgeIsMostlyHidden) {
+// A bed up to half a radius above the centre hides the inner edge over 240 degrees: the radius
+// comes from the 120 degrees left, around the outer edge's centre.
+TEST(BrightSpots, FindsTheRadiusFromAShortArcOfTheInnerEdge) {
   const GrayImage g = drawnDrum(240, 220, 120, 110, 80, 95, 40.0);
   const DrumCircle drum = imaging::detectDrum(g, "full_drum");
+  EXPECT_NEAR(drum.centreX_px, 120.0, 0.5);
+  EXPECT_NEAR(drum.centreY_px, 110.0, 0.5);
+  EXPECT_NEAR(drum.radius_px, 80.0, 0.7);
+}
+
+// A bed up to 0.9 radius above the centre leaves 52 degrees of the inner edge: too little, so
+// the outer edge minus the rim's width (15 px, from the upper rays) is used.
+TEST(BrightSpots, FallsBackOnTheOuterEdgeWhenTheInnerEdgeIsHidden) {
+  const GrayImage g = drawnDrum(240, 220, 120, 110, 80, 95, 72.0);
+  const DrumCircle drum = imaging::detectDrum(g, "fuller_drum");
   EXPECT_NEAR(drum.centreX_px, 120.0, 0.5);
   EXPECT_NEAR(drum.centreY_px, 110.0, 0.5);
   EXPECT_NEAR(drum.radius_px, 80.0, 0.7);

@@ -94,12 +94,23 @@ std::vector<std::string> indexRow(const fs::path& file) {
 }
 
 // Returns the line `drumseg photo` printed.
-std::string expectDefaultPipelineReads(const Published& p, const std::string& name) {
+// countTolerance: the largest relative difference of each class's count from the beads the
+// camera sees.
+std::string expectDefaultPipelineReads(const Published& p, const std::string& name,
+                                       double countTolerance = 0.1) {
   const fs::path out = scratch() / (name + "_out");
   ::testing::internal::CaptureStdout();
-  const int rc = imaging::photoCommand({p.file.string(), "--out", out.string()});
+  std::string error;
+  try {
+    imaging::photoCommand({p.file.string(), "--out", out.string()});
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
   const std::string printed = ::testing::internal::GetCapturedStdout();
-  EXPECT_EQ(rc, 0);
+  if (!error.empty()) {
+    ADD_FAILURE() << error;
+    return printed;
+  }
   const auto row = indexRow(out / (name + "_index.csv"));
   if (row.size() != 15u) {
     ADD_FAILURE() << name << "_index.csv: " << row.size() << " columns";
@@ -112,7 +123,7 @@ std::string expectDefaultPipelineReads(const Published& p, const std::string& na
   EXPECT_NEAR(std::stod(row[3]), drum.centreX_px * k, tolerance) << "drum_cx_px";
   EXPECT_NEAR(std::stod(row[4]), drum.centreY_px * k, tolerance) << "drum_cy_px";
   EXPECT_NEAR(std::stod(row[5]), drum.radius_px * k, tolerance) << "drum_r_px";
-  // Both classes found, each count within 10% of the beads the camera sees.
+  // Both classes found, each count near the beads the camera sees.
   const int big = std::stoi(row[9]), small = std::stoi(row[10]);
   const auto& t = p.truth.whole;
   std::cout << name << ": drum " << row[3] << ", " << row[4] << ", r " << row[5] << " (truth "
@@ -120,8 +131,8 @@ std::string expectDefaultPipelineReads(const Published& p, const std::string& na
             << drum.radius_px * k << "); big " << big << " (visible " << t.trueBig
             << "), small " << small << " (visible " << t.trueSmall << "), big >= " << row[8]
             << " px\n";
-  EXPECT_NEAR(big, t.trueBig, 0.1 * t.trueBig);
-  EXPECT_NEAR(small, t.trueSmall, 0.1 * t.trueSmall);
+  EXPECT_NEAR(big, t.trueBig, countTolerance * t.trueBig);
+  EXPECT_NEAR(small, t.trueSmall, countTolerance * t.trueSmall);
   return printed;
 }
 
@@ -131,7 +142,7 @@ TEST(OwnRender, DefaultPhotoOptionsReadTheCiStudysPublishedRender) {
   const std::string printed =
       expectDefaultPipelineReads(publish(0.015, 0.004, "ci_render"), "ci_render");
   // Highlights of ~256 px (big) and ~64 px (small): the boundary from the picture's own areas.
-  EXPECT_NE(printed.find("threshold 215, big >= 128 px from the picture's 319 bright areas)"),
+  EXPECT_NE(printed.find("threshold 215, big >= 128 px from the picture's 319 brightest areas)"),
             std::string::npos)
       << printed;
 }
@@ -155,6 +166,25 @@ TEST(OwnRender, DefaultPhotoOptionsReadANoisyUnevenlyLitRender) {
   camera.illuminationGradient = 0.4;
   camera.vignette = 0.2;
   expectDefaultPipelineReads(publish(0.015, 0.004, "noisy_render", camera), "noisy_render");
+}
+
+// At the paper's scale with camera imperfections (validation_test's middle and strongest cases):
+// the drum still found; with strong noise and uneven light the dimmed small beads' highlights
+// spread over 1-4 px and split below the paper's 9 px, which then stays (as before the fix).
+TEST(OwnRender, DefaultPhotoOptionsAtThePapersScaleWithCameraImperfections) {
+  render::PhotoOptions camera;
+  camera.noiseSigma = 8;
+  camera.illuminationGradient = 0.4;
+  camera.vignette = 0.2;
+  expectDefaultPipelineReads(publish(0.05, 0.01, "mid_render", camera), "mid_render");
+  camera.noiseSigma = 20;
+  camera.illuminationGradient = 0.8;
+  camera.vignette = 0.4;
+  const std::string printed =
+      expectDefaultPipelineReads(publish(0.05, 0.01, "hard_render", camera), "hard_render", 0.2);
+  EXPECT_NE(printed.find("big >= 9 px as in the paper: the picture's brightest areas split at"),
+            std::string::npos)
+      << printed;
 }
 
 }  // namespace
