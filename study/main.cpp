@@ -13,6 +13,8 @@
 #include "study/imaging/photo_command.h"
 #include "study/plan.h"
 #include "study/runner.h"
+#include "study/slurm.h"
+#include "study/stop_signal.h"
 #include "study/submit.h"
 
 namespace {
@@ -76,8 +78,18 @@ int cmdRun(const Args& in) {
   Args a = in;
   RunOptions opt;
   if (takeFlag(a, "--no-progress-bar")) opt.progressBar = 0;
-  if (a.size() != 1) return usageError("run DIR/runs/<id>/params.yaml [--no-progress-bar]");
-  return executeRun(a[0], opt, std::cout) == RunOutcome::Done ? 0 : 1;
+  const std::string threads = takeOption(a, "--threads", "0");
+  if (threads.empty() || threads.size() > 4 || threads.find_first_not_of("0123456789") != std::string::npos ||
+      std::stoi(threads) > 1024) {
+    std::cerr << "drumseg run: --threads " << threads << ": expected a whole number in [0, 1024] (0: integration.threads)\n";
+    return 2;
+  }
+  opt.threads = std::stoi(threads);
+  if (a.size() != 1) return usageError("run DIR/runs/<id>/params.yaml [--threads N] [--no-progress-bar]");
+  installStopSignalHandler();  // a scheduler's SIGTERM: checkpoint, then exit 143
+  const RunOutcome outcome = executeRun(a[0], opt, std::cout);
+  if (outcome == RunOutcome::Stopped && stopRequested()) return drumseg::study::slurm::kStoppedBySignalExitCode;
+  return outcome == RunOutcome::Done ? 0 : 1;
 }
 
 int cmdStatus(const Args& in) {
@@ -85,7 +97,10 @@ int cmdStatus(const Args& in) {
   std::string out = takeOption(a, "--out", "");
   if (a.size() != 1) return usageError("status STUDY.yaml [--out DIR]");
   StudySpec st = loadStudy(a[0]);
-  std::cout << formatStatusTable(studyStatus(st, out.empty() ? defaultOut(a[0]) : out));
+  const std::string dir = out.empty() ? defaultOut(a[0]) : out;
+  std::vector<RunState> states = studyStatus(st, dir);
+  addSlurmJobs(states, dir);
+  std::cout << formatStatusTable(states);
   return 0;
 }
 
@@ -103,7 +118,7 @@ const Command kCommands[] = {
      "submit the study's unfinished runs to Slurm as a job array, beds before and figures after",
      submitCommand},
     {"bed", "bed DIR/beds/<bedId>.yaml", "fill and settle one bed (called by study.mk)", cmdBed},
-    {"run", "run DIR/runs/<id>/params.yaml", "run or resume one run (called by study.mk)", cmdRun},
+    {"run", "run DIR/runs/<id>/params.yaml [--threads N]", "run or resume one run (called by study.mk)", cmdRun},
     {"status", "status STUDY.yaml [--out DIR]", "table of runs: pending, running (%, ETA), done, failed", cmdStatus},
     {"analyze", "analyze RUN.h5 [--out DIR] [--cell-size-m X] [--min-occupancy N]",
      "mixing indices, repose angle, fields, radial segregation and petals of any run.h5",

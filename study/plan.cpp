@@ -327,6 +327,11 @@ std::vector<RunState> studyStatus(const StudySpec& study, const fs::path& outDir
       // No `failed` marker could be made (a full disk): the run wrote its failure over its status.
       s.state = "failed";
       s.detail = kv["message"];
+    } else if (kv.count("state") && kv["state"] == "stopped") {
+      // Stopped on request (SIGTERM from a scheduler) after writing a checkpoint.
+      s.state = "stopped";
+      s.fraction = number(kv, "fraction", 0);
+      s.detail = kv["message"] + ", resumes from its last checkpoint";
     } else if (kv.count("state") && kv["state"] == "running") {
       s.fraction = number(kv, "fraction", 0);
       s.eta_s = number(kv, "eta_s", -1);
@@ -364,6 +369,7 @@ std::string formatStatusTable(const std::vector<RunState>& states) {
     else if (s.state == "stopped") o << "stopped at " << pct << " (" << s.detail << ")";
     else if (s.state == "failed") o << "FAILED: " << s.detail;
     else o << s.state << (s.detail.empty() ? "" : " (" + s.detail + ")");
+    if (!s.slurmJob.empty()) o << "  [" << s.slurmJob << "]";
     o << "\n";
   }
   o << states.size() << " runs:";

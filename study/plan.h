@@ -63,6 +63,7 @@ struct RunState {
   double fraction = 0; // of the run's steps, for running / stopped
   double eta_s = -1;
   std::string detail;  // the failure reason, or "bed pending", ...
+  std::string slurmJob;  // "Slurm job 12_3 RUNNING" for a run submitted with drumseg submit
 };
 // Throws StudyError, with the plan command, when `outDir` holds no study.mk (never planned).
 // A run whose status says failed (no room for its `failed` marker) is failed.

@@ -17,6 +17,7 @@
 #include "study/hash.h"
 #include "study/progress.h"
 #include "study/run_file.h"
+#include "study/stop_signal.h"
 
 namespace drumseg::study {
 namespace fs = std::filesystem;
@@ -195,6 +196,11 @@ void removeStaleTmpFiles(const fs::path& dir) {
   for (const char* f : {"failed.tmp", "status.tmp", "checkpoint.bin.tmp", "run.h5.tmp"}) removeFile(dir / f);
 }
 
+RunSpec withThreads(RunSpec r, int threads) {
+  if (threads > 0) r.sim.integration.threads = threads;
+  return r;
+}
+
 SimParams bedParams(const RunSpec& r) {
   SimParams p = r.sim;
   p.drum.rpm = 0.0;  // beds settle at rest; runs restore them into these params, then setRpm
@@ -328,7 +334,7 @@ fs::path makeBed(const std::string& bedYamlPath, std::ostream& console) {
 }
 
 RunOutcome executeRun(const std::string& paramsPath, const RunOptions& options, std::ostream& console) {
-  const RunSpec spec = loadRunFile(paramsPath);
+  const RunSpec spec = withThreads(loadRunFile(paramsPath), options.threads);
   const fs::path dir = fs::path(paramsPath).parent_path();
   const fs::path outDir = dir.parent_path().parent_path();
   const fs::path h5Path = dir / "run.h5", journalPath = dir / "frames.journal", ckptPath = dir / "checkpoint.bin";
@@ -393,7 +399,7 @@ RunOutcome executeRun(const std::string& paramsPath, const RunOptions& options, 
                       std::to_string(frame - 1) + " (revolution " + formatNumber(rev) + ") on " + hostName();
         log.line("run " + spec.id + ": resuming from checkpoint " + ckptPath.string() + " at frame " +
                  std::to_string(frame - 1) + " of " + std::to_string(sched.frames - 1) + " (revolution " +
-                 formatNumber(rev) + ", run step " + std::to_string(sched.stepOfFrame(frame - 1)) + ")");
+                 formatNumber(rev) + ", run step " + std::to_string(sim.stepCount() - ck.bedSteps) + ")");
       } else {
         log.line("run " + spec.id + ": checkpoint " + ckptPath.string() +
                  " is unusable (corrupt or its frames are missing); starting again from the bed");
@@ -466,6 +472,18 @@ RunOutcome executeRun(const std::string& paramsPath, const RunOptions& options, 
                       " (last good checkpoint kept: " + (fs::exists(ckptPath) ? ckptPath.string() : "none, the bed") + ")");
         }
         runStep = sim.stepCount() - ck.bedSteps;
+        if (stopRequested()) {
+          ::fsync(jfd);
+          ck.frames = frame;
+          ck.state = sim.checkpoint();
+          atomicWrite(ckptPath, encode(ck));
+          const double f = static_cast<double>(runStep) / static_cast<double>(sched.totalSteps());
+          writeStatus(dir, "stopped", frame, sched.frames, f, -1, progress.rate(), "stopped by SIGTERM");
+          log.line("run " + spec.id + ": stopped by SIGTERM at run step " + std::to_string(runStep) + " of " +
+                   std::to_string(sched.totalSteps()) + " (after frame " + std::to_string(frame - 1) +
+                   "); checkpoint written, the next run resumes there");
+          return RunOutcome::Stopped;
+        }
         if (wall > 0) chunk = std::clamp<std::int64_t>(static_cast<std::int64_t>(nSteps * 0.5 / wall), 1, 1 << 20);
         progress.update(runStep, false);
         writeStatus(dir, "running", frame, sched.frames, progress.fraction(), progress.eta_s(), progress.rate(), "");

@@ -52,11 +52,16 @@ struct RunOptions {
   // Tests: return RunOutcome::Stopped after this many frames were written in this call, as if
   // killed (no checkpoint is written at the stop). -1: run to the end.
   std::int64_t stopAfterFrames = -1;
+  // Engine threads, overriding integration.threads (0: keep it). The trajectory is bitwise the
+  // same for any count, so the run id does not change; provenance records the count used.
+  int threads = 0;
 };
 
 enum class RunOutcome { Done, Failed, Stopped };
 
-// Runs DIR/runs/<id>/params.yaml to completion (or resumes it); its bed must exist. A health
+// Runs DIR/runs/<id>/params.yaml to completion (or resumes it); its bed must exist. When
+// stopRequested() (study/stop_signal.h: SIGTERM) it writes a checkpoint at the step it has
+// reached, mid-frame included, and returns Stopped; the next call resumes there. A health
 // failure or an I/O error writes `failed` and log lines with the message and returns Failed,
 // keeping the last good checkpoint. Bad parameters throw StudyError; a log.txt that cannot be
 // opened throws std::runtime_error naming it and why (nothing could record a failure there).

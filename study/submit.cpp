@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -299,6 +300,24 @@ int submitCommand(const std::vector<std::string>& in) {
             << (o.dryRun ? " to submit (dry run: nothing submitted; scripts in " : " submitted (scripts and logs in ")
             << p.slurmDir.string() << ")\n";
   return 0;
+}
+
+void addSlurmJobs(std::vector<RunState>& states, const fs::path& outDir) {
+  const std::vector<sl::LedgerEntry> ledger = sl::readLedger(outDir / "slurm" / "jobs.tsv");
+  if (ledger.empty()) return;
+  std::map<std::string, std::string> queue;
+  const bool asked = onPath("squeue");
+  if (asked) queue = sl::parseSqueue(runCommand({"squeue", "-h", "-r", "-o", "%i %T"}).output);
+  std::map<std::string, std::string> lastJob;
+  for (const auto& e : ledger)
+    if (e.kind == "run") lastJob[e.runId] = e.jobId;
+  for (auto& s : states) {
+    auto it = lastJob.find(s.id);
+    if (it == lastJob.end()) continue;
+    auto q = queue.find(it->second);
+    s.slurmJob = "Slurm job " + it->second +
+                 (q != queue.end() ? " " + q->second : asked ? ", no longer queued" : " (squeue not found)");
+  }
 }
 
 }  // namespace drumseg::study
