@@ -52,11 +52,14 @@ void checkDrumCircle(const DrumCircle& drum, int width, int height, const std::s
 //     frame, as in a small render whose rim is wider than the margin), and the first pixel below
 //     that level again is on its inner edge (where the back plate shows; where beads lie against
 //     the wall the bright run goes on into the bed and ends anywhere inside);
-//   - the drum is the circle most inner-edge points lie on (RANSAC over circles through three
-//     points >= 20 degrees apart, then least squares on those within max(1.5 px, 0.4% of the
-//     picture's smaller side)), when at least 180 rays over at least 180 degrees agree on it;
-//   - otherwise the same fit on the outer-edge points (>= 90 rays over >= 90 degrees) minus the
-//     rim's width, the median run of rim pixels inwards along the upper-half rays.
+//   - the outer edge is fitted robustly (RANSAC over circles through three points >= 20 degrees
+//     apart, then least squares on those within max(1.5 px, 0.4% of the picture's smaller
+//     side)); the inner radius is the densest cluster of the inner-edge points' distances from
+//     its centre, and the inner-edge points near that circle are fitted again freely when they
+//     span a half-turn (>= 180 rays), else the concentric circle stays (>= 45 rays, 60 degrees);
+//   - with no outer edge in the picture, the inner-edge points alone (>= 180 rays, 180 degrees);
+//   - otherwise the outer edge minus the rim's width, the median run of rim pixels inwards along
+//     the upper-half rays.
 // Throws std::runtime_error naming `source` when neither edge is found.
 DrumCircle detectDrum(const GrayImage& gray, const std::string& source, int rimContrast = 25);
 
