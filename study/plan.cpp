@@ -21,6 +21,7 @@
 #include "engine/simulation.h"
 #include "study/progress.h"
 #include "study/runner.h"
+#include "study/speed_probe.h"
 
 namespace drumseg::study {
 namespace fs = std::filesystem;
@@ -126,51 +127,56 @@ std::string selfExecutable() {
 }  // namespace
 
 double CostEstimate::coreHours() const {
-  return (runParticleSteps + bedParticleSteps) / particleStepsPerCoreSecond / 3600.0;
+  double runs_s = 0;
+  for (const auto& [id, s] : runSeconds) runs_s += s;
+  return (runs_s + bedParticleSteps / particleStepsPerCoreSecond) / 3600.0;
 }
+
+namespace {
+
+// Each run's time on one core from its probed speed (study/speed_probe.h), kept per run id in
+// DIR/engine_speed.txt for this engine version; probed when missing (calibrate -1) or asked
+// (1), else the stored or the assumed speed.
+void estimateCost(const StudySpec& st, const fs::path& outDir, const PlanOptions& options, CostEstimate& cost,
+                  std::ostream& console) {
+  const fs::path speedFile = outDir / "engine_speed.txt";
+  auto stored = readKeyValues(speedFile);
+  bool haveAll = stored["engine_version"] == engineVersion();
+  for (const RunSpec& r : st.runs) haveAll = haveAll && stored.count("run_" + r.id);
+  std::map<std::string, double> rates;
+  if (options.calibrate == 1 || (options.calibrate == -1 && !haveAll)) {
+    console << "drumseg plan: probing the engine's speed on each run's beads, turning (1 thread)\n";
+    const auto t0 = std::chrono::steady_clock::now();
+    rates = probeRunSpeeds(st, console);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::ostringstream s;
+    s << "engine_version " << engineVersion() << "\nmeasured " << utcNow() << "\nhow probe of " << st.runs.size()
+      << " runs, " << std::setprecision(3) << wall << " s\n" << std::setprecision(6);
+    for (const auto& [id, rate] : rates) s << "run_" << id << " " << rate << "\n";
+    writeIfChanged(speedFile, s.str());
+    cost.speedSource = "probed now on each run's beads (" + formatDuration(wall) + ")";
+  } else if (haveAll) {
+    for (const RunSpec& r : st.runs) rates[r.id] = std::stod(stored["run_" + r.id]);
+    cost.speedSource = "probed on each run's beads, " + stored["measured"] + " (--calibrate to redo)";
+  } else {
+    for (const RunSpec& r : st.runs) rates[r.id] = kAssumedSpeed;
+    cost.speedSource = "assumed, not measured (--calibrate measures it)";
+  }
+  double seconds = 0;
+  for (const RunSpec& r : st.runs) {
+    const auto [nBig, nSmall] = beadCounts(r.sim, r.fill);
+    cost.runSeconds[r.id] = static_cast<double>(nBig + nSmall) * static_cast<double>(frameSchedule(r).totalSteps()) / rates[r.id];
+    seconds += cost.runSeconds[r.id];
+  }
+  cost.particleStepsPerCoreSecond = cost.runParticleSteps / seconds;  // the runs' mean, weighted by their work
+}
+
+}  // namespace
 
 bool writeIfChanged(const fs::path& path, const std::string& text) {
   if (fs::exists(path) && slurp(path) == text) return false;
   writeTextAtomic(path, text);
   return true;
-}
-
-double calibrateEngine(const RunSpec& run, const fs::path& bedPath, int steps, std::string& how) {
-  SimParams p = run.sim;
-  p.drum.rpm = 0.0;
-  p.integration.threads = 1;
-  Simulation sim(p);
-  if (fs::exists(bedPath)) {
-    sim.restore(readBedFile(bedPath.string()).state);
-    how = "its settled bed " + bedPath.filename().string();
-  } else {
-    // A cubic lattice of small beads (mean size) in the lower half of the drum, spacing 0.999
-    // diameters, so every bead touches its six neighbours. Measured on ci.yaml it runs ~3x
-    // faster than the settled bi-disperse bed: an upper bound, re-measured on the bed once one
-    // exists (planStudy does that by itself).
-    const double rSmall = 0.25 * (p.small.dMin_m + p.small.dMax_m);
-    const double a = 0.999 * 2.0 * rSmall;
-    const double R = p.drum.radius_m - a, halfL = 0.5 * p.drum.length_m - 0.51 * p.small.dMax_m;
-    const auto [nBig, nSmall] = beadCounts(run.sim, run.fill);
-    const long want = std::min<long>(nBig + nSmall, 20000);
-    long placed = 0;
-    for (double y = -R; y < 0 && placed < want; y += a)
-      for (double x = -R; x <= R && placed < want; x += a)
-        for (double z = -halfL; z <= halfL + 1e-12 && placed < want; z += a) {
-          if (x * x + y * y > R * R) continue;
-          sim.addParticle(Eigen::Vector3d(x, y, z), rSmall, Species::Small);
-          ++placed;
-        }
-    how = "a touching lattice of " + std::to_string(placed) + " small beads (no settled bed yet: an upper bound)";
-  }
-  sim.setRpm(run.sim.drum.rpm);
-  sim.step(20);  // neighbour lists built outside the timing
-  const auto t0 = std::chrono::steady_clock::now();
-  Health h = sim.step(steps);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!h.ok()) throw std::runtime_error("engine calibration failed: " + h.message);
-  how = std::to_string(steps) + " steps of " + std::to_string(sim.particleCount()) + " beads on 1 thread, " + how;
-  return static_cast<double>(sim.particleCount()) * steps / wall;
 }
 
 PlanResult planStudy(const std::string& studyPath, const fs::path& outDirIn, const PlanOptions& options,
@@ -257,37 +263,14 @@ PlanResult planStudy(const std::string& studyPath, const fs::path& outDirIn, con
      << "\t@mkdir -p $(@D) && touch $@\n";
   note(outDir / "study.mk", mk.str());
 
-  // Cost estimate from a measured (or stored, or assumed) engine speed.
-  const fs::path speedFile = outDir / "engine_speed.txt";
-  auto stored = readKeyValues(speedFile);
-  const RunSpec& first = st.runs.front();
-  const bool bedNow = fs::exists(bedFilePath(outDir, first.bedId));
-  // A stored lattice measurement is replaced by one on the bed as soon as the bed exists.
-  const bool haveStored = stored.count("particle_steps_per_s_per_core") && stored["engine_version"] == engineVersion() &&
-                          !(bedNow && stored["source"] == "lattice");
-  if (options.calibrate == 1 || (options.calibrate == -1 && !haveStored)) {
-    std::string how;
-    const double speed = calibrateEngine(first, bedFilePath(outDir, first.bedId), options.calibrationSteps, how);
-    res.cost.particleStepsPerCoreSecond = speed;
-    res.cost.speedSource = "measured now (" + how + ")";
-    std::ostringstream s;
-    s << "particle_steps_per_s_per_core " << speed << "\nengine_version " << engineVersion() << "\nmeasured "
-      << utcNow() << "\nsource " << (bedNow ? "bed" : "lattice") << "\nhow " << how << "\n";
-    writeIfChanged(speedFile, s.str());
-  } else if (haveStored) {
-    res.cost.particleStepsPerCoreSecond = std::stod(stored["particle_steps_per_s_per_core"]);
-    res.cost.speedSource = "stored measurement of " + stored["measured"] + " (" + stored["how"] + "; --calibrate to redo)";
-  } else {
-    res.cost.particleStepsPerCoreSecond = kAssumedSpeed;
-    res.cost.speedSource = "assumed, not measured (--calibrate measures it)";
-  }
+  estimateCost(st, outDir, options, res.cost, console);
 
   const auto& c = res.cost;
   std::ostringstream o;
   o << "drumseg plan: study '" << st.name << "': " << st.runs.size() << " runs on " << st.beds().size() << " beds -> "
     << outDir.string() << "/study.mk (" << res.written.size() << " files written or changed)\n";
   o << std::setprecision(3) << "  cost: " << c.runParticleSteps << " particle-steps in runs + up to " << c.bedParticleSteps
-    << " settling the beds\n  engine speed " << c.particleStepsPerCoreSecond << " particle-steps/s per core, "
+    << " settling the beds\n  engine speed " << c.particleStepsPerCoreSecond << " particle-steps/s per core (the runs' mean), "
     << c.speedSource << "\n  estimate: " << c.coreHours() << " core-hours (" << formatDuration(c.coreHours() * 3600 / 2)
     << " wall on 2 cores with make -j2)\n";
   for (const auto& [frames, n] : schedules)

@@ -14,6 +14,7 @@
 
 #include <filesystem>
 #include <iosfwd>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -23,19 +24,18 @@ namespace drumseg::study {
 
 struct PlanOptions {
   std::string drumsegPath;  // the command study.mk calls (absolute); default: this executable
-  // Engine speed for the estimate: 1 = measure now (a few hundred steps), 0 = use the stored
-  // measurement DIR/engine_speed.txt or, without one, an assumed 5e6 particle-steps/s per core;
-  // -1 = measure only if nothing is stored, or if the stored one was on a lattice (upper bound)
-  // and the first run's bed exists now.
+  // Engine speed for the estimate (study/speed_probe.h): 1 = probe each run now (seconds to a
+  // minute), 0 = use the stored probe DIR/engine_speed.txt or, without one, an assumed 5e6
+  // particle-steps/s per core; -1 = probe unless every run has a stored probe of this version.
   int calibrate = -1;
-  int calibrationSteps = 300;
 };
 
 struct CostEstimate {
   double runParticleSteps = 0;  // all runs
   double bedParticleSteps = 0;  // all beds, upper bound (two settling phases of max_settle_time_s)
-  double particleStepsPerCoreSecond = 0;
-  std::string speedSource;      // "measured now ...", "stored measurement ...", "assumed ..."
+  double particleStepsPerCoreSecond = 0;  // the runs' mean, weighted by their particle-steps
+  std::map<std::string, double> runSeconds;  // run id -> estimated wall time on one core
+  std::string speedSource;      // "probed now ...", "probed on ... (stored)", "assumed ..."
   double coreHours() const;
 };
 
@@ -53,9 +53,6 @@ PlanResult planStudy(const std::string& studyPath, const std::filesystem::path& 
 // Writes `text` to `path` only if the file is missing or differs (keeps make timestamps).
 bool writeIfChanged(const std::filesystem::path& path, const std::string& text);
 
-// Measures the engine on a drum like `run`'s: its settled bed when `bedPath` exists, else a
-// loose lattice of beads (fewer contacts: an upper bound). One thread. particle-steps/s.
-double calibrateEngine(const RunSpec& run, const std::filesystem::path& bedPath, int steps, std::string& how);
 
 struct RunState {
   std::string id, label;

@@ -15,6 +15,7 @@
 #include "engine/simulation.h"
 #include "study/config.h"
 #include "study/plan.h"
+#include "study/progress.h"
 #include "study/runner.h"
 #include "study/slurm.h"
 
@@ -121,18 +122,18 @@ struct Plan {
   double longestEstimate_s = 0;
 };
 
+// Prints each run's estimate on `threads` threads; returns --time for the longest.
 std::string estimateTable(Plan& p, int threads, std::ostream& out) {
-  const double rate = p.planned.cost.particleStepsPerCoreSecond * threadSpeedup(threads);
-  out << "  estimated wall time per run on " << threads << " thread(s) (" << std::setprecision(3) << rate
-      << " particle-steps/s):\n";
+  out << "  estimated wall time per run on " << threads << " thread(s) (" << p.planned.cost.speedSource << ", x"
+      << threadSpeedup(threads) << " for the threads):\n";
   for (const RunSpec* r : p.toSubmit) {
-    const auto [nBig, nSmall] = beadCounts(r->sim, r->fill);
-    const double s = static_cast<double>(nBig + nSmall) * static_cast<double>(frameSchedule(*r).totalSteps()) / rate;
+    const double s = p.planned.cost.runSeconds.at(r->id) / threadSpeedup(threads);
     p.longestEstimate_s = std::max(p.longestEstimate_s, s);
-    out << "    " << r->id << "  " << r->label << "  " << std::fixed << std::setprecision(0) << s << " s\n"
-        << std::defaultfloat;
+    out << "    " << r->id << "  " << r->label << "  " << formatDuration(s) << "\n";
   }
-  return sl::timeLimitFor(p.longestEstimate_s);
+  const std::string limit = sl::timeLimitFor(p.longestEstimate_s);
+  out << "  --time " << limit << " for every task (1.5 x the longest estimate + 10 min)\n";
+  return limit;
 }
 
 // Job id from `sbatch --parsable` ("123" or "123;cluster"), or "" with the output kept in `why`.

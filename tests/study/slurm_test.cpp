@@ -131,9 +131,10 @@ class Resubmission : public ::testing::Test {
     const char* path = std::getenv("PATH");
     oldPath_ = path ? path : "";
     setenv("PATH", (bin_.string() + ":" + oldPath_).c_str(), 1);
-    // A stored engine speed, so that planning measures nothing.
-    writeText((out_ / "engine_speed.txt").string(), "particle_steps_per_s_per_core 1e7\nengine_version " +
-                                                        engineVersion() + "\nmeasured test\nsource bed\nhow test\n");
+    // A stored speed probe for every run, so that planning measures nothing.
+    std::string speeds = "engine_version " + engineVersion() + "\nmeasured test\n";
+    for (const auto& id : runIds()) speeds += "run_" + id + " 1e7\n";
+    writeText((out_ / "engine_speed.txt").string(), speeds);
   }
   ~Resubmission() override { setenv("PATH", oldPath_.c_str(), 1); }
 

@@ -1,0 +1,52 @@
+// The cost estimate's speed probe: one rate per run, measured on the run's own beads turning,
+// stored per run id and reused until asked again; a run's estimate is its particle-steps over
+// its rate.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "study/plan.h"
+#include "study/runner.h"
+#include "test_util.h"
+
+namespace drumseg::study {
+namespace {
+
+using testing::readText;
+using testing::ScratchDir;
+using testing::writeText;
+
+TEST(SpeedProbe, EachRunGetsItsOwnRateStoredAndReused) {
+  ScratchDir d("speed_probe");
+  writeText(d.file("p.yaml"),
+            "study: p\ndrum: {radius_m: 0.008, length_m: 0.003}\nintegration: {threads: 1, max_overlap_fraction: 0.5}\n"
+            "fill: {seed: 3, max_settle_time_s: 0.3}\nrun: {revolutions: 0.5, frames_per_revolution: 10}\n"
+            "matrix:\n  drum.rpm: [10, 60]\n");
+  std::ostringstream log;
+  PlanOptions opt;
+  opt.drumsegPath = "/bin/false";
+  const PlanResult a = planStudy(d.file("p.yaml"), d.path() / "out", opt, log);
+  EXPECT_NE(log.str().find("probing the engine's speed"), std::string::npos) << log.str();
+  ASSERT_EQ(a.cost.runSeconds.size(), 2u);
+  const std::string stored = readText((a.outDir / "engine_speed.txt").string());
+  for (const RunSpec& r : a.study.runs) {
+    const double s = a.cost.runSeconds.at(r.id);
+    const auto [nBig, nSmall] = beadCounts(r.sim, r.fill);
+    // The stored rate gives back the estimate: particle-steps / rate.
+    const auto at = stored.find("run_" + r.id + " ");
+    ASSERT_NE(at, std::string::npos) << stored;
+    const double rate = std::stod(stored.substr(at + r.id.size() + 5));
+    EXPECT_GT(rate, 1e5);  // a few hundred beads on any core of this decade
+    EXPECT_NEAR(s, (nBig + nSmall) * static_cast<double>(frameSchedule(r).totalSteps()) / rate, 1e-5 * s);  // stored to 6 digits
+  }
+  // Planned again: the stored probe, nothing measured.
+  std::ostringstream again;
+  const PlanResult b = planStudy(d.file("p.yaml"), d.path() / "out", opt, again);
+  EXPECT_EQ(again.str().find("probing"), std::string::npos) << again.str();
+  EXPECT_EQ(b.cost.speedSource.rfind("probed on each run's beads, ", 0), 0u) << b.cost.speedSource;
+  EXPECT_NEAR(b.cost.coreHours(), a.cost.coreHours(), 1e-6 * a.cost.coreHours());
+}
+
+}  // namespace
+}  // namespace drumseg::study
