@@ -3,6 +3,7 @@
 #   make test            set up, build, run the whole test suite (ctest)
 #   make study STUDY=studies/X.yaml   run any study into out/X/
 #   make paper           the full paper study (studies/paper.yaml)
+#   make submit STUDY=... [SUBMIT_FLAGS=...]   the study as Slurm jobs (drumseg submit --slurm)
 #   make bed STUDY=...   only the settled beds of a study
 #   make bench           engine speed (particle-steps/s), beside LAMMPS on the same drum
 #   make fuzz            libFuzzer targets (clang, build-fuzz/), FUZZ_SECONDS each (default 60)
@@ -18,7 +19,7 @@ NPROC  := $(shell nproc 2>/dev/null || echo 2)
 # Runs are single-threaded: without -j the study runs one per core anyway (make -jN overrides).
 STUDY_JOBS = $(if $(findstring -j,$(MAKEFLAGS)),,-j$(NPROC))
 
-.PHONY: all deps configure build test study paper bed bench fuzz status clean distclean
+.PHONY: all deps configure build test study submit paper bed bench fuzz status clean distclean
 
 all: study
 
@@ -34,7 +35,9 @@ configure: deps $(BUILD)/CMakeCache.txt
 build: configure
 	cmake --build $(BUILD) -j$(NPROC) --target drumseg
 
+# The tests also need Slurm and munge (the Slurm end-to-end test starts its own daemons).
 test: configure
+	@.setup/deps.sh test
 	cmake --build $(BUILD) -j$(NPROC)
 	cd $(BUILD) && ctest --output-on-failure -j$(NPROC)
 
@@ -43,6 +46,10 @@ study: build
 	@test -x $(DRUMSEG) || { echo "drumseg: $(DRUMSEG) was not built" >&2; exit 1; }
 	$(DRUMSEG) plan $(STUDY) --out $(OUT)
 	$(MAKE) $(STUDY_JOBS) -f $(OUT)/study.mk all
+
+# A study on a Slurm cluster: SUBMIT_FLAGS="--partition P --cpus-per-task 8 ..." (README).
+submit: build
+	$(DRUMSEG) submit $(STUDY) --slurm --out $(OUT) $(SUBMIT_FLAGS)
 
 bed: build
 	$(DRUMSEG) plan $(STUDY) --out $(OUT)

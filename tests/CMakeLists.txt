@@ -37,3 +37,10 @@ endif()
 
 # The set-up script's ParaView conflict check, with stand-ins for dpkg-query and apt-get.
 add_test(NAME Setup.DepsParaviewConflict COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/setup/deps_paraview_test.sh)
+
+# End to end against a real single-node Slurm (the script starts and stops its own daemons).
+# After the EndToEnd test, whose make-made folder it compares with, when both run.
+add_test(NAME Slurm.SubmitCancelResubmitMatchesMake
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_e2e_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(Slurm.SubmitCancelResubmitMatchesMake PROPERTIES TIMEOUT 2400 LABELS slurm
+  DEPENDS EndToEnd.CiStudyGivesRunsAnalysesFiguresAndThePapersTrends)

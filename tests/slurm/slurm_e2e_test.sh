@@ -1,0 +1,152 @@
+#!/usr/bin/env bash
+# End to end against a real Slurm on this machine: a single-node cluster (this host as
+# controller and node, munge, no accounting) started here, studies/ci.yaml submitted with
+# `drumseg submit --slurm`, one run cancelled mid-way with SIGTERM and resubmitted; then the
+# outputs are compared with those of `make study` (the EndToEnd test's folder, or one made
+# here): the same run ids, run.h5 datasets bit for bit, summary.csv and figures byte for byte.
+# Starts munged, slurmctld and slurmd itself and stops only those, by pid.
+# usage: slurm_e2e_test.sh DRUMSEG_SOURCE_DIR DRUMSEG_BINARY_DIR
+set -euo pipefail
+src="$1"
+bin="$2"
+drumseg="$bin/drumseg"
+work="$bin/slurm_e2e"
+study="$src/studies/ci.yaml"
+log() { echo "[slurm-e2e $(date -u +%H:%M:%S)] $*"; }
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+for c in munged slurmctld slurmd sbatch squeue scancel sinfo h5diff; do
+  command -v "$c" >/dev/null || fail "$c not found: make test installs slurm-wlm, munge and hdf5-tools (.setup/deps.sh test)"
+done
+[ "$(id -u)" -eq 0 ] || fail "the single-node Slurm of this test runs its daemons as root (SlurmdUser=root)"
+
+rm -rf "$work"
+mkdir -p "$work/state" "$work/spool"
+pids=()
+stop_daemons() {
+  for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; done
+  for pid in "${pids[@]}"; do
+    for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.2; done
+  done
+}
+trap stop_daemons EXIT
+
+# Ports of our own, away from a real Slurm's 6817/6818.
+base=$((20000 + $$ % 20000))
+host=$(hostname -s)
+cpus=$(nproc)
+export SLURM_CONF="$work/slurm.conf"
+cat >"$SLURM_CONF" <<EOF
+ClusterName=drumsegtest
+SlurmctldHost=$host(127.0.0.1)
+SlurmctldPort=$base
+SlurmdPort=$((base + 1))
+AuthType=auth/munge
+CredType=cred/munge
+AuthInfo=socket=$work/munge.socket
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+SlurmUser=root
+SlurmdUser=root
+StateSaveLocation=$work/state
+SlurmdSpoolDir=$work/spool
+SlurmctldPidFile=$work/slurmctld.pid
+SlurmdPidFile=$work/slurmd.pid
+SlurmctldLogFile=$work/slurmctld.log
+SlurmdLogFile=$work/slurmd.log
+ReturnToService=2
+SchedulerType=sched/backfill
+SelectType=select/cons_tres
+SelectTypeParameters=CR_CPU
+MpiDefault=none
+JobCompType=jobcomp/none
+AccountingStorageType=accounting_storage/none
+JobAcctGatherType=jobacct_gather/none
+KillWait=30
+NodeName=$host NodeAddr=127.0.0.1 CPUs=$cpus State=UNKNOWN
+PartitionName=debug Nodes=ALL Default=YES MaxTime=INFINITE State=UP
+EOF
+
+munged --force --socket="$work/munge.socket" --key-file=/etc/munge/munge.key --pid-file="$work/munged.pid" \
+  --log-file="$work/munged.log" --seed-file="$work/munge.seed" || fail "munged did not start ($work/munged.log)"
+pids+=("$(cat "$work/munged.pid")")
+slurmctld -f "$SLURM_CONF" || fail "slurmctld did not start"
+for _ in $(seq 50); do [ -s "$work/slurmctld.pid" ] && break; sleep 0.2; done
+pids+=("$(cat "$work/slurmctld.pid")")
+slurmd -f "$SLURM_CONF" || fail "slurmd did not start"
+for _ in $(seq 50); do [ -s "$work/slurmd.pid" ] && break; sleep 0.2; done
+pids+=("$(cat "$work/slurmd.pid")")
+for _ in $(seq 120); do sinfo -h -o %T 2>/dev/null | grep -q idle && break; sleep 0.5; done
+sinfo -h -o %T | grep -q idle || fail "the node did not come up: $(sinfo 2>&1; tail -5 "$work/slurmd.log")"
+log "single-node Slurm $(sinfo -V) up on $host ($cpus CPUs), daemons ${pids[*]}"
+
+wait_queue_empty() {  # $1: seconds
+  for _ in $(seq "$1"); do
+    [ -z "$(squeue -h -o %i)" ] && return 0
+    sleep 1
+  done
+  fail "jobs still queued after $1 s: $(squeue)"
+}
+
+# The reference: `make study` with the same thread count (the EndToEnd test's folder if it ran).
+ref="$bin/e2e_ci"
+if [ ! -f "$ref/figures/.done" ]; then
+  ref="$work/make"
+  log "no EndToEnd output: running the ci study with make into $ref"
+  "$drumseg" plan "$study" --out "$ref" >/dev/null
+  make --no-print-directory -j2 -f "$ref/study.mk" all >"$work/make.log" 2>&1 || fail "make study failed ($work/make.log)"
+fi
+
+# Bad input first: an unknown partition is refused by sbatch and reported, nothing stays queued.
+out="$work/out"
+if msg=$("$drumseg" submit "$study" --slurm --out "$out" --partition nope 2>&1); then fail "unknown partition accepted"; fi
+grep -q "sbatch refused the beds job" <<<"$msg" || fail "unclear message for an unknown partition: $msg"
+[ -z "$(squeue -h -o %i)" ] || fail "jobs left queued after a refused submission"
+
+t0=$(date +%s)
+"$drumseg" submit "$study" --slurm --out "$out" --max-parallel 1 --cpus-per-task 1 | tee "$work/submit1.txt"
+first=$(head -1 "$out/slurm/runs-1.txt")
+firstDir=$(dirname "$first")
+array=$(awk '$2 == "run" {split($1, a, "_"); print a[1]; exit}' "$out/slurm/jobs.tsv")
+# Cancel the first run once it is a third of the way through (its status file says so).
+for _ in $(seq 600); do
+  f=$(awk '$1 == "fraction" {print $2}' "$firstDir/status" 2>/dev/null || true)
+  [ -n "$f" ] && awk -v f="$f" 'BEGIN {exit !(f > 0.33)}' && break
+  sleep 0.5
+done
+log "cancelling task ${array}_0 at fraction $f"
+scancel "${array}_0"
+for _ in $(seq 60); do grep -q "stopped by SIGTERM" "$firstDir/log.txt" 2>/dev/null && break; sleep 0.5; done
+grep -q "stopped by SIGTERM" "$firstDir/log.txt" || fail "no checkpoint on SIGTERM: $(tail -3 "$firstDir/log.txt")"
+[ -f "$firstDir/checkpoint.bin" ] || fail "no checkpoint.bin after SIGTERM"
+wait_queue_empty 900  # the other runs finish; the figures job is cancelled (its dependency failed)
+[ ! -f "$out/figures/.done" ] || fail "figures made although a run was cancelled"
+"$drumseg" status "$study" --out "$out" | tee "$work/status1.txt"
+
+"$drumseg" submit "$study" --slurm --out "$out" --max-parallel 1 | tee "$work/submit2.txt"
+grep -q "3 runs done, 0 already queued, 1 submitted" "$work/submit2.txt" || fail "resubmission: $(cat "$work/submit2.txt")"
+wait_queue_empty 900
+t1=$(date +%s)
+log "submitted chain finished in $((t1 - t0)) s (including the cancelled run's first part)"
+grep -q "resuming from checkpoint" "$firstDir/log.txt" || fail "the cancelled run did not resume: $(cat "$firstDir/log.txt")"
+[ -f "$out/figures/.done" ] || fail "no figures: $(ls "$out/slurm/logs"; cat "$out"/slurm/logs/figures-*.out)"
+
+# Same runs, same bits.
+[ "$(ls "$ref/runs")" = "$(ls "$out/runs")" ] || fail "run ids differ: $(ls "$ref/runs") vs $(ls "$out/runs")"
+for run in $(ls "$out/runs"); do
+  h5diff --exclude-path /parameters/provenance "$ref/runs/$run/run.h5" "$out/runs/$run/run.h5" >/dev/null ||
+    fail "run.h5 of $run differs from make's: $(h5diff --exclude-path /parameters/provenance -q "$ref/runs/$run/run.h5" "$out/runs/$run/run.h5" 2>&1 | head -5)"
+done
+cmp "$ref/summary.csv" "$out/summary.csv" || fail "summary.csv differs"
+n=0
+for png in "$ref"/figures/*.png; do
+  cmp "$png" "$out/figures/$(basename "$png")" || fail "figure $(basename "$png") differs"
+  n=$((n + 1))
+done
+[ "$n" -gt 10 ] || fail "only $n figures to compare"
+
+# A complete study: nothing submitted, and said so.
+msg=$("$drumseg" submit "$study" --slurm --out "$out")
+grep -q "is complete" <<<"$msg" || fail "complete study: $msg"
+[ -z "$(squeue -h -o %i)" ] || fail "a complete study submitted jobs"
+log "PASS: 4 runs, $n figures equal to make's; the cancelled run resumed bit for bit"
