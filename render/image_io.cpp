@@ -91,7 +91,9 @@ std::uint32_t bigEndian32(const std::string& bytes, std::size_t at) {
 }
 
 // Walks the PNG chunks (length, type, data, CRC) up to IEND; returns what is wrong, or "".
-std::string pngStructureProblem(const std::string& file) {
+// idatBytes: the compressed image data's total size.
+std::string pngStructureProblem(const std::string& file, std::uint64_t& idatBytes) {
+  idatBytes = 0;
   const auto* bytes = reinterpret_cast<const unsigned char*>(file.data());
   auto be32 = [&](std::size_t at) { return bigEndian32(file, at); };
   std::size_t at = kPngSignature.size();
@@ -115,7 +117,10 @@ std::string pngStructureProblem(const std::string& file) {
     if (type == "IHDR" && (be32(at + 8) == 0 || be32(at + 12) == 0)) {
       return "zero width or height in IHDR (empty image)";
     }
-    if (type == "IDAT") sawData = true;
+    if (type == "IDAT") {
+      sawData = true;
+      idatBytes += length;
+    }
     if (type == "IEND") return sawData ? "" : "no IDAT chunk (no pixel data)";
     at += 12 + std::size_t{length};
   }
@@ -125,6 +130,27 @@ std::string pngStructureProblem(const std::string& file) {
 struct Size {
   std::uint64_t width = 0, height = 0;
 };
+
+// What the IHDR declares cannot come out of the IDAT data: deflate expands at most 1032 times
+// (a 258-byte match in 2 bits), so a file too short for its declared size is refused before
+// the pixels are allocated (libpng would find "Not enough image data" only after). Returns "" if
+// it may fit. Called after libpng accepted the IHDR.
+std::string pngDataTooShort(const std::string& file, std::uint64_t idatBytes) {
+  const std::uint64_t width = bigEndian32(file, 16), height = bigEndian32(file, 20);
+  const int bitDepth = static_cast<unsigned char>(file[24]);
+  const int colourType = static_cast<unsigned char>(file[25]);
+  const int samples = colourType == 0 || colourType == 3 ? 1 : colourType == 2 ? 3
+                      : colourType == 4 ? 2 : colourType == 6 ? 4 : 0;
+  if (samples == 0 || bitDepth < 1 || bitDepth > 16) return "";
+  // At least the samples' bits (the filter bytes and Adam7's padding only add to it).
+  const std::uint64_t bits = width * height * static_cast<std::uint64_t>(samples * bitDepth);
+  const std::uint64_t needed = (bits + 7) / 8;
+  if (idatBytes * 1032 >= needed) return "";
+  return std::to_string(idatBytes) + " bytes of IDAT data cannot hold the " +
+         std::to_string(width) + "x" + std::to_string(height) +
+         " px the IHDR declares (at least " + std::to_string(needed) +
+         " bytes of samples; deflate expands at most 1032 times)";
+}
 
 // Refuses a picture larger than the limit before anything is allocated for its pixels.
 void checkPixelLimit(const std::filesystem::path& path, const char* format, Size size,
@@ -174,7 +200,8 @@ Size jpegFrameSize(const std::string& file) {
 // return value and image.message (the API catches its own longjmp), never through our frames.
 // VTK 9.1's vtkPNGReader does not survive libpng errors (it segfaults after "Invalid IHDR data"
 // or "Not enough image data").
-Image decodePng(const std::filesystem::path& path, const std::string& file) {
+Image decodePng(const std::filesystem::path& path, const std::string& file,
+                std::uint64_t idatBytes) {
   png_image png;
   std::memset(&png, 0, sizeof png);
   png.version = PNG_IMAGE_VERSION;
@@ -182,6 +209,10 @@ Image decodePng(const std::filesystem::path& path, const std::string& file) {
   const std::unique_ptr<png_image, void (*)(png_imagep)> guard(&png, png_image_free);
   if (!png_image_begin_read_from_memory(&png, file.data(), file.size())) {
     throw ImageError(path, std::string("damaged PNG: ") + png.message);
+  }
+  // libpng has checked the IHDR; before the pixels are allocated, the data's size.
+  if (const std::string why = pngDataTooShort(file, idatBytes); !why.empty()) {
+    throw ImageError(path, "damaged PNG: " + why);
   }
   const bool sixteen = (png.format & PNG_FORMAT_FLAG_LINEAR) != 0;
   // The file's own channels, palette expanded; 16-bit files as 16-bit linear samples, which for
@@ -286,13 +317,14 @@ Image readImage(const std::filesystem::path& path, const ReadOptions& options) {
   const std::string contents = fileContents(path);
   if (contents.compare(0, kPngSignature.size(), kPngSignature) == 0) {
     // The chunk walk gives clearer messages for a truncated or corrupted file than libpng's.
-    if (const std::string why = pngStructureProblem(contents); !why.empty()) {
+    std::uint64_t idatBytes = 0;
+    if (const std::string why = pngStructureProblem(contents, idatBytes); !why.empty()) {
       throw ImageError(path, "damaged PNG: " + why);
     }
     // IHDR is the first chunk (checked above): width at byte 16, height at byte 20.
     checkPixelLimit(path, "PNG", {bigEndian32(contents, 16), bigEndian32(contents, 20)},
                     options.maxPixels);
-    return decodePng(path, contents);
+    return decodePng(path, contents, idatBytes);
   }
   if (contents.size() >= 3 && static_cast<unsigned char>(contents[0]) == 0xFF &&
       static_cast<unsigned char>(contents[1]) == 0xD8 &&

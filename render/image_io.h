@@ -1,6 +1,6 @@
 // 8-bit raster images and their files: PNG in through libpng's simplified API, JPEG in through
-// VTK's reader (no GL context needed), PNG out through VTK. Row 0 is the TOP row, as in the file; VTK's bottom-up order stays inside
-// image_io.cpp.
+// VTK's reader (no GL context needed), PNG out through VTK. Row 0 is the TOP row, as in the
+// file; VTK's bottom-up order stays inside image_io.cpp.
 #pragma once
 
 #include <cstdint>

@@ -216,7 +216,8 @@ TEST(ImageIo, PngThatLibpngRejectsIsAnErrorNotACrash) {
       {"wide_1000001.png", pngFile(1000001, 10, 8, 2, zeros), "damaged PNG: Invalid IHDR data"},
       {"wide_2p31.png", pngFile(0x7FFFFFFFu, 10, 8, 2, zeros), "damaged PNG: Invalid IHDR data"},
       {"colour_type_5.png", pngFile(10, 10, 8, 5, zeros), "damaged PNG: Invalid IHDR data"},
-      {"short_idat.png", pngFile(2000, 2000, 8, 2, zeros), "damaged PNG: Not enough image data"},
+      // Too short for its size, but not by more than deflate's 1032:1: libpng finds it.
+      {"short_idat.png", pngFile(100, 20, 8, 2, zeros), "damaged PNG: Not enough image data"},
   };
   for (const Case& c : cases) {
     const fs::path file = tempDir() / c.name;
@@ -224,6 +225,22 @@ TEST(ImageIo, PngThatLibpngRejectsIsAnErrorNotACrash) {
     EXPECT_EQ(messageOf([&] { readImage(file, noLimit); }),
               "image '" + file.string() + "': " + c.reason);
   }
+}
+
+// The 2000x2000 RGB with zlib.compress(b'\0' * 1000) as IDAT (12 MB of samples from 20
+// bytes): refused from the chunk sizes before 12 MB are allocated.
+TEST(ImageIo, IdatTooShortForTheDeclaredSizeIsRefusedBeforeDecoding) {
+  const fs::path file = tempDir() / "short_2000.png";
+  const std::string bytes = pngFile(2000, 2000, 8, 2, std::string(1000, '\0'));
+  writeBytes(file, bytes);
+  const std::uint32_t idat = (static_cast<unsigned char>(bytes[33]) << 24) |
+                             (static_cast<unsigned char>(bytes[34]) << 16) |
+                             (static_cast<unsigned char>(bytes[35]) << 8) |
+                             static_cast<unsigned char>(bytes[36]);
+  EXPECT_EQ(messageOf([&] { readImage(file); }),
+            "image '" + file.string() + "': damaged PNG: " + std::to_string(idat) +
+                " bytes of IDAT data cannot hold the 2000x2000 px the IHDR declares (at least "
+                "12000000 bytes of samples; deflate expands at most 1032 times)");
 }
 
 TEST(ImageIo, PixelLimitIsCheckedBeforeAnythingIsAllocated) {

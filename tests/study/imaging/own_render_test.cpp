@@ -23,7 +23,8 @@ using namespace drumseg;
 
 fs::path scratch() {
   struct Dir {
-    fs::path path = fs::temp_directory_path() / ("drumseg_own_render_" + std::to_string(::getpid()));
+    fs::path path =
+        fs::temp_directory_path() / ("drumseg_own_render_" + std::to_string(::getpid()));
     Dir() { fs::create_directories(path); }
     ~Dir() {
       std::error_code ec;

@@ -177,7 +177,8 @@ TEST(PhotoCommand, NumbersOutOfRangeNameTheOptionTheValueAndTheRange) {
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{"--calibrate", "1e30,0"},
        "--calibrate: x = 1e30 must be a whole number of px in [0, 1000000]"},
-      {{"--calibrate", "10,-1"}, "--calibrate: y = -1 must be a whole number of px in [0, 1000000]"},
+      {{"--calibrate", "10,-1"},
+       "--calibrate: y = -1 must be a whole number of px in [0, 1000000]"},
       {{"--calibrate", "10,20,8"},
        "--calibrate: size = 8 must be a whole number of px in [16, 1000000]"},
       {{"--calibrate", "10,20,1e30"},
