@@ -20,6 +20,7 @@
 #include "study/analysis/report.h"
 #include "study/analyze.h"
 #include "study/imaging/validation.h"
+#include "study/plan.h"
 #include "study/run_file.h"
 #include "study/runner.h"
 #include "study/text_file.h"
@@ -105,6 +106,16 @@ render::Image enlarge(const render::Image& in, int minWidth_px) {
   return out;
 }
 
+// Where each run stands, as `drumseg status` says; none where the folder is not planned.
+std::map<std::string, RunState> runStates(const StudySpec& study, const fs::path& outDir) {
+  std::map<std::string, RunState> states;
+  try {
+    for (const RunState& st : studyStatus(study, outDir)) states[st.id] = st;
+  } catch (const StudyError&) {
+  }
+  return states;
+}
+
 }  // namespace
 
 FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, std::ostream& log) {
@@ -113,6 +124,7 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
   fs::create_directories(figDir);
 
   // Collect the runs and their analyses.
+  const std::map<std::string, RunState> states = runStates(study, outDir);
   std::vector<RunEntry> runs;
   for (const RunSpec& spec : study.runs) {
     RunEntry e;
@@ -126,13 +138,16 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
       } catch (const std::exception& ex) {
         e.problem = std::string("analysis.h5 unreadable: ") + ex.what();
       }
-    } else if (fs::exists(e.dir / "failed")) {
-      std::ifstream f(e.dir / "failed");
-      std::string reason;
-      std::getline(f, reason);
-      e.problem = "run failed: " + reason;
+    } else if (fs::exists(e.runH5())) {
+      e.problem = "not analysed yet";
     } else {
-      e.problem = fs::exists(e.runH5()) ? "not analysed yet" : "run not finished";
+      // The run's own account: failed (from `failed`, or from its status when a full disk left
+      // no room for that marker), stopped, or not finished.
+      const auto st = states.find(spec.id);
+      const std::string state = st == states.end() ? "" : st->second.state;
+      e.problem = state == "failed"    ? "run failed: " + st->second.detail
+                  : state == "stopped" ? "run stopped (" + st->second.detail + ")"
+                                       : "run not finished";
     }
     if (e.analysed) ++result.runsAnalysed;
     else ++result.runsMissing;
