@@ -12,7 +12,9 @@
 //   <stem>_annotated.png   the photo with big beads ringed cyan, small marked red, the drum
 //                          circle green
 // and one row per image in DIR/photo_summary.csv; prints one line per image.
-// Without --drum the drum is found from its rim (imaging::detectDrum). With --calibrate the
+// Without --drum the drum is found from its rim (imaging::detectDrum). Without --big-area or
+// --calibrate the big/small boundary is where the picture's brightest areas split in two sizes
+// (imaging::splitAreaClasses), when that is above the paper's 9 px. With --calibrate the
 // brightness threshold and area boundaries come from that window of each image
 // (imaging::calibrateSpots); --threshold, --big-area, --small-area given as well win over the
 // calibrated values. Several images share one --drum only if they have the same size. Every
