@@ -18,6 +18,7 @@
 #include <set>
 #include <sstream>
 
+#include "study/analysis/mixing.h"
 #include "study/hash.h"
 
 namespace drumseg::study {
@@ -676,6 +677,15 @@ RunSpec resolve(const std::map<std::string, Parsed>& values, FileKind kind, cons
       }
     }
   };
+  // The mixing grid's cells against the drum (study/analysis/mixing.h): caught here, before
+  // the runs, rather than by the analysis after them.
+  if (has("analysis.cell_size_m")) {
+    const double cell = values.at("analysis.cell_size_m").value.number, D = 2.0 * r.sim.drum.radius_m;
+    if (cell < D / analysis::kMaxCellsAcross || cell > D)
+      pr.add(at("analysis.cell_size_m").str() + ": key 'analysis.cell_size_m' = " + written("analysis.cell_size_m") +
+             ": allowed range [" + formatNumber(D / analysis::kMaxCellsAcross) + ", " + formatNumber(D) +
+             "] (1 to 4096 cells across the drum's diameter)");
+  }
   SimParams check = r.sim;
   if (kind == FileKind::Bed) check.drum.rpm = 0.0;
   engineCheck([&] { check.validate(); });

@@ -19,8 +19,9 @@ MixingResult mixingIndex(std::span<const Eigen::Vector2d> xy, std::span<const do
   detail::requireSameSize(where, "isSmall", isSmall.size(), xy.size());
   detail::requirePositive(where, "drumRadius_m", drumRadius_m);
   detail::requirePositive(where, "dSmallRef_m", dSmallRef_m);
-  detail::requireInRange(where, "grid.cellSize_m", grid.cellSize_m,
-                         std::numeric_limits<double>::min(), 2.0 * drumRadius_m);
+  // At most kMaxCellsAcross cells across the drum: a tiny cell would overflow the cell count.
+  detail::requireInRange(where, "grid.cellSize_m", grid.cellSize_m, 2.0 * drumRadius_m / kMaxCellsAcross,
+                         2.0 * drumRadius_m);
   detail::requireNonNegative(where, "grid.minOccupancy", grid.minOccupancy);
 
   const int nSide = static_cast<int>(std::ceil(2.0 * drumRadius_m / grid.cellSize_m - 1e-9));

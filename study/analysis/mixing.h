@@ -40,6 +40,9 @@
 
 namespace drumseg::analysis {
 
+// The finest grid: 4096 cells across the drum (16.8 M cells), far finer than a bead.
+constexpr double kMaxCellsAcross = 4096;
+
 // Square grid over the drum cross-section (x-y plane, drum centre at the origin).
 struct MixingGrid {
   double cellSize_m = 0.01;          // side of a square cell (paper Fig. 4)
@@ -57,7 +60,7 @@ struct MixingResult {
 // isSmall: 1 for the small species; dSmallRef_m: the diameter that defines one "equivalent small
 // particle" (a particle counts (d/dSmallRef)^3 equivalents).
 // Throws std::invalid_argument for spans of different sizes, a non-positive radius, reference
-// diameter or cell size, a negative minOccupancy, an isSmall value other than 0/1, or a centre
+// diameter or cell size, a cell size under 2 R / kMaxCellsAcross, a negative minOccupancy, an isSmall value other than 0/1, or a centre
 // outside the square [-R, R]^2 (naming the particle index and its position).
 // With no used cell, every field is 0 except lacey (NaN).
 MixingResult mixingIndex(std::span<const Eigen::Vector2d> xy, std::span<const double> diameter_m,

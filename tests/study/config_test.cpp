@@ -284,6 +284,17 @@ TEST(StudyConfig, SeedRangeIsTheRangeThatIsAccepted) {
   }
 }
 
+TEST(StudyConfig, MixingCellsAreCheckedAgainstTheDrum) {
+  ScratchDir d("cells");
+  const std::string f = d.file("s.yaml");
+  // 1e-9 m cells in a 40 mm drum: 4e7 across, an int overflow in the analysis after the runs.
+  writeText(f, edited("  cell_size_m: 0.004\n", "  cell_size_m: 1e-9\n"));
+  EXPECT_NE(errorOf(f).find(f + ":12: key 'analysis.cell_size_m' = 1e-9: allowed range [9.765625e-06, 0.04]"),
+            std::string::npos) << errorOf(f);
+  writeText(f, edited("  cell_size_m: 0.004\n", "  cell_size_m: 0.05\n"));
+  EXPECT_NE(errorOf(f).find("allowed range [9.765625e-06, 0.04]"), std::string::npos) << errorOf(f);
+}
+
 TEST(StudyConfig, ShippedStudiesAreValid) {
   for (const char* name : {"ci", "reduced", "paper"}) {
     const std::string path = std::string(DRUMSEG_SOURCE_DIR) + "/studies/" + name + ".yaml";

@@ -155,6 +155,14 @@ TEST(Mixing, RejectsBadInput) {
                std::invalid_argument);
   EXPECT_THROW(mixingIndex(bed.xy, bed.diameter_m, bed.isSmall, 0.1, 1e-3, {0.0, 10.0}),
                std::invalid_argument);
+  // 1e-12 m cells would be 2e11 across: the cell count overflowed an int.
+  try {
+    mixingIndex(bed.xy, bed.diameter_m, bed.isSmall, 0.1, 1e-3, {1e-12, 10.0});
+    FAIL() << "a 1e-12 m cell was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("grid.cellSize_m = 1e-12, allowed range [4.8828125e-05, 0.2]"),
+              std::string::npos) << e.what();
+  }
   bed.add({0.2, 0.0}, 1e-3, true);  // outside the drum
   try {
     mixingIndex(bed.xy, bed.diameter_m, bed.isSmall, 0.1, 1e-3, {});
