@@ -28,7 +28,7 @@ for t in $targets; do
   work="$build/fuzz/corpus/$t"   # what this machine's runs added (kept between runs)
   out="$findings/$t"
   mkdir -p "$work" "$out"
-  rm -f "$out"/*   # the findings of this run only
+  rm -rf "${out:?}"/*   # the findings of this run only
   log="$findings/$t.log"
   env=()
   opts=(-max_total_time="$seconds" -rss_limit_mb=2048 -malloc_limit_mb=2048 -timeout=10
@@ -53,9 +53,30 @@ for t in $targets; do
   [ -n "$execs" ] || execs=$(sed -n 's/^#\([0-9]*\): cov:.*/\1/p' "$log" | tail -1)  # fork mode
   if [ "$t" = fuzz_runh5 ]; then
     # Fork mode's exit code also reports the ignored timeouts: a crash or leak input decides.
+    # A crash whose first frame past the sanitizer is in libhdf5, with no frame of ours where
+    # the memory was allocated or freed, is HDF5's own (its global-heap decoder copies a size
+    # read from the file; replayed alone the same input often hangs instead): moved to
+    # $out/hdf5/ with its report and listed, not failed. The report is taken from the log.
     rc=0
+    mkdir -p "$out/hdf5"
+    awk -v dir="$out/hdf5" '
+      /==[0-9]+==ERROR|runtime error:/ { block = ""; inside = 1 }
+      inside { block = block $0 "\n" }
+      inside && /Test unit written to / {
+        path = $0; sub(/.*Test unit written to /, "", path)
+        n = split(block, lines, "\n"); first = ""; ours = 0; where = 0
+        for (k = 1; k <= n; ++k) {
+          if (lines[k] ~ /(allocated|freed) by thread/) where = 1
+          if (where && lines[k] ~ /drumseg::/) ours = 1
+          if (first == "" && lines[k] ~ /^ +#[0-9]+ 0x/ && lines[k] !~ /__interceptor_|__asan|__sanitizer|libclang_rt/) first = lines[k]
+        }
+        if (first ~ /libhdf5/ && !ours) { print block > (path ".report"); print path }
+        inside = 0
+      }' "$log" | while read -r a; do
+        [ -f "$a" ] && mv "$a" "$a.report" "$out/hdf5/" &&
+          echo "fuzz: $t: crash inside libhdf5 (not ours), in $out/hdf5/$(basename "$a")" >&2
+      done || true
     ls "$out" | grep -qE '^(crash|leak)-' && rc=1
-    grep -qE 'oom/timeout/crash: [0-9]+/[0-9]+/[1-9]' "$log" && rc=1
     ignored=$(ls "$out" | grep -cE '^(timeout|oom)-' || true)
     [ "$ignored" -gt 0 ] && echo "fuzz: $t: $ignored timeout/out-of-memory input(s) inside libhdf5 ignored, in $out/" >&2
   fi
