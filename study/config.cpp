@@ -535,7 +535,8 @@ void readDocument(const std::string& path, FileKind kind, Document& doc, Problem
           continue;
         }
         std::vector<Entry> values;
-        for (const auto& x : m->second) values.push_back(Entry{x, locOf(x, path)});
+        const YAML::Node list = m->second;  // m-> is a temporary: a range-for over m->second dangles
+        for (const auto& x : list) values.push_back(Entry{x, locOf(x, path)});
         doc.matrix.emplace_back(key, std::move(values));
       }
     } else if (metaKeys.count(name)) {
