@@ -6,10 +6,11 @@ add_library(drumseg_render STATIC ${RENDER_SOURCES})
 target_include_directories(drumseg_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(drumseg_render PRIVATE ${OSMESA_INCLUDE_DIR})
 # PNG is read through libpng's simplified API directly (VTK's reader does not survive libpng
-# errors).
+# errors); a JPEG's size is read with libjpeg's own header parser before VTK decodes it.
 find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
 target_link_libraries(drumseg_render PUBLIC ${OSMESA_LIBRARY} ${VTK_LIBRARIES} Eigen3::Eigen
-                      PNG::PNG)
+                      PNG::PNG JPEG::JPEG)
 
 # GLX stand-ins that route VTK's GLEW lookups to OSMesa. They must be linked, exported, into
 # every executable that renders: link drumseg_render_gl and set ENABLE_EXPORTS on it.

@@ -11,7 +11,12 @@
 #include <vtkPointData.h>
 #include <vtkType.h>
 
+#include <cstdio>  // before jpeglib.h, which uses FILE
+
+#include <jpeglib.h>
 #include <png.h>
+
+#include <csetjmp>
 
 #include <algorithm>
 #include <array>
@@ -165,35 +170,44 @@ void checkPixelLimit(const std::filesystem::path& path, const char* format, Size
                              "drumseg photo --max-pixels N");
 }
 
-// The frame size of a JPEG from its first SOFn marker; {0, 0} when the markers end (or the file
-// does) before one, and libjpeg then says what is wrong.
-Size jpegFrameSize(const std::string& file) {
-  const auto byte = [&](std::size_t at) { return static_cast<unsigned char>(file[at]); };
-  std::size_t at = 2;  // after SOI
-  while (at + 4 <= file.size()) {
-    if (byte(at) != 0xFF) return {};
-    const unsigned char marker = byte(at + 1);
-    if (marker == 0xFF) {  // fill byte
-      ++at;
-      continue;
-    }
-    if (marker == 0x01 || (marker >= 0xD0 && marker <= 0xD8)) {  // no length field
-      at += 2;
-      continue;
-    }
-    if (marker == 0xD9 || marker == 0xDA) return {};  // EOI or scan data before any frame
-    const std::size_t length = (std::size_t{byte(at + 2)} << 8) | byte(at + 3);
-    const bool frame = marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 &&
-                       marker != 0xCC;
-    if (frame) {
-      if (length < 7 || at + 9 > file.size()) return {};
-      const std::uint64_t height = (std::uint64_t{byte(at + 5)} << 8) | byte(at + 6);
-      const std::uint64_t width = (std::uint64_t{byte(at + 7)} << 8) | byte(at + 8);
-      return {width, height};
-    }
-    at += 2 + length;
+struct JpegErrorJump {
+  jpeg_error_mgr manager;
+  std::jmp_buf jump;
+  char message[JMSG_LENGTH_MAX] = "";
+};
+
+extern "C" void jpegErrorExit(j_common_ptr info) {
+  auto* e = reinterpret_cast<JpegErrorJump*>(info->err);
+  (*info->err->format_message)(info, e->message);
+  std::longjmp(e->jump, 1);
+}
+
+extern "C" void jpegNoMessages(j_common_ptr, int) {}
+
+// The frame size as libjpeg itself reads it from the header (VTK's reader decodes with the
+// same libjpeg): our own marker walk stopped at bytes libjpeg skips, and VTK then allocated
+// 10.8 GB for a 60000x60000 frame behind them. Only the header is read; libjpeg's errors jump
+// back here, where no C++ object is alive. {0, 0} is never returned: a header without a frame
+// is an ImageError with libjpeg's message.
+Size jpegFrameSize(const std::filesystem::path& path, const std::string& file) {
+  jpeg_decompress_struct info;
+  JpegErrorJump err;
+  info.err = jpeg_std_error(&err.manager);
+  err.manager.error_exit = jpegErrorExit;
+  err.manager.emit_message = jpegNoMessages;
+  if (setjmp(err.jump)) {
+    // A frame header read before the error still has its size checked first.
+    const Size seen{info.image_width, info.image_height};
+    jpeg_destroy_decompress(&info);
+    if (seen.width > 0 && seen.height > 0) return seen;
+    throw ImageError(path, std::string("damaged JPEG: ") + err.message);
   }
-  return {};
+  jpeg_create_decompress(&info);
+  jpeg_mem_src(&info, reinterpret_cast<const unsigned char*>(file.data()), static_cast<unsigned long>(file.size()));
+  jpeg_read_header(&info, TRUE);
+  const Size size{info.image_width, info.image_height};
+  jpeg_destroy_decompress(&info);
+  return size;
 }
 
 // Decodes a PNG held in memory with libpng's simplified API: libpng's errors come back as a
@@ -329,7 +343,7 @@ Image readImage(const std::filesystem::path& path, const ReadOptions& options) {
   if (contents.size() >= 3 && static_cast<unsigned char>(contents[0]) == 0xFF &&
       static_cast<unsigned char>(contents[1]) == 0xD8 &&
       static_cast<unsigned char>(contents[2]) == 0xFF) {
-    checkPixelLimit(path, "JPEG", jpegFrameSize(contents), options.maxPixels);
+    checkPixelLimit(path, "JPEG", jpegFrameSize(path, contents), options.maxPixels);
     return decodeJpeg(path);
   }
   throw ImageError(path, "not an image: neither PNG nor JPEG (" + std::to_string(bytes) +
