@@ -139,7 +139,7 @@ bool decode(const std::string& s, Checkpoint& c) {
   };
   auto str = [&](std::string& t) {
     std::uint64_t n;
-    if (!u64(n) || pos + n > s.size() - 8) return false;
+    if (!u64(n) || n > s.size() - 8 - pos) return false;  // not pos + n: that can wrap
     t.assign(s.data() + pos, n);
     pos += n;
     return true;
@@ -379,7 +379,10 @@ RunOutcome executeRun(const std::string& paramsPath, const RunOptions& options, 
     bool resumed = false;
     if (fs::exists(ckptPath)) {
       Checkpoint c;
-      if (decode(readAll(ckptPath), c) && c.runId == spec.id && fs::exists(journalPath) &&
+      // Frames within the schedule before the journal's size is asked for them (a damaged
+      // count would overflow frames * record bytes).
+      if (decode(readAll(ckptPath), c) && c.runId == spec.id && c.frames >= 1 && c.frames < sched.frames &&
+          fs::exists(journalPath) &&
           fs::file_size(journalPath) >= static_cast<std::uintmax_t>(c.frames) * recordBytes(bed.report.nBig + bed.report.nSmall)) {
         try {
           sim.restore(c.state);
