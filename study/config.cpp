@@ -445,6 +445,40 @@ void findRepeatedKeys(const YAML::Node& n, const std::string& prefix, const std:
   }
 }
 
+// The first line that starts with ',' outside any [ ] or { } (0 if none). No study needs one,
+// and yaml-cpp 0.7 never returns from such a line where a block begins (",", "- a\n,", found
+// by fuzz_yaml), so it is refused before yaml-cpp sees it.
+int strayCommaLine(const std::string& text) {
+  int line = 1, depth = 0;
+  bool lineStart = true, comment = false;
+  char quote = 0, previous = '\n';  // previous: the last character that is not a blank
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      lineStart = true;
+      comment = false;
+      if (!quote) previous = '\n';
+      continue;
+    }
+    if (comment) continue;
+    if (quote) {
+      if (c == quote) quote = 0;
+      continue;
+    }
+    if (lineStart && c != ' ' && c != '\t') {
+      lineStart = false;
+      if (c == ',' && depth == 0) return line;
+    }
+    if (c == '#' && (i == 0 || std::isspace(static_cast<unsigned char>(text[i - 1])))) comment = true;
+    else if ((c == '"' || c == '\'') && std::strchr("\n:[{,-?", previous)) quote = c;  // it's: no quote
+    else if (c == '[' || c == '{') ++depth;
+    else if ((c == ']' || c == '}') && depth > 0) --depth;
+    if (c != ' ' && c != '\t') previous = c;
+  }
+  return 0;
+}
+
 // The line of the '---' that starts the second document (a first '---' may open the first).
 int secondDocumentLine(const std::string& text) {
   int line = 0, markers = 0, lastMarker = 1;
@@ -468,6 +502,10 @@ YAML::Node loadYaml(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw StudyError(path + ": cannot open for reading: " + std::strerror(errno));
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (const int line = strayCommaLine(text)) {
+    throw StudyError(path + ":" + std::to_string(line) + ": YAML syntax error: a line starting with ',' outside " +
+                     "[ ] or { } (a list's values go inside its brackets; quote a text that starts with ',')");
+  }
   std::vector<YAML::Node> docs;
   try {
     docs = YAML::LoadAll(text);

@@ -295,6 +295,24 @@ TEST(StudyConfig, MixingCellsAreCheckedAgainstTheDrum) {
   EXPECT_NE(errorOf(f).find("allowed range [9.765625e-06, 0.04]"), std::string::npos) << errorOf(f);
 }
 
+TEST(StudyConfig, LineStartingWithACommaIsRefusedBeforeYamlCppLoopsOnIt) {
+  ScratchDir d("comma");
+  const std::string f = d.file("s.yaml");
+  // fuzz_yaml: yaml-cpp 0.7 never returned from these (a timeout, memory growing).
+  writeText(f, ", 5, 6]\n  fill.volume_ratio: [1, 1/3]\n");
+  EXPECT_NE(errorOf(f).find(f + ":1: YAML syntax error: a line starting with ','"), std::string::npos) << errorOf(f);
+  writeText(f, std::string(kStudy) + "  - a\n,\n");
+  EXPECT_NE(errorOf(f).find(f + ":17: YAML syntax error: a line starting with ','"), std::string::npos) << errorOf(f);
+  // Inside brackets, quotes or comments a leading ',' is fine.
+  writeText(f, edited("  drum.paper_rpm: [4, 8, 56]\n", "  drum.paper_rpm: [4, 8\n    , 56]  # ',' ok\n"));
+  EXPECT_EQ(errorOf(f), "");
+  writeText(f, edited("study: t\n", "study: t\ndescription: \"a\n  , b\"\n"));
+  EXPECT_EQ(errorOf(f), "");
+  // An apostrophe inside a plain text opens no quote that would hide a later stray ','.
+  writeText(f, edited("study: t\n", "study: t\ndescription: it's a test\n") + ", 1\n");
+  EXPECT_NE(errorOf(f).find(f + ":17: YAML syntax error: a line starting with ','"), std::string::npos) << errorOf(f);
+}
+
 TEST(StudyConfig, ShippedStudiesAreValid) {
   for (const char* name : {"ci", "reduced", "paper"}) {
     const std::string path = std::string(DRUMSEG_SOURCE_DIR) + "/studies/" + name + ".yaml";
