@@ -51,6 +51,15 @@ constexpr int kWalls = 3;  // cylinder, back (z = -L/2), front (z = +L/2)
 // Particle record layout (Simulation::Impl::kin): x y z r | v | w | F | T, 16 doubles.
 constexpr int kStride = 16, kVel = 4, kOmg = 7, kFrc = 10, kTrq = 13;
 
+// Cell of a coordinate u in cell widths, clamped to [0, n): clamped before the conversion, as
+// converting a double outside int's range (a bead blown to 1e287 m before the health check
+// stops the run, found by fuzz_checkpoint) is undefined. Values in range convert as before.
+inline int cellIndex(double u, int n) {
+  if (!(u >= 0.0)) return 0;  // NaN too
+  if (u >= static_cast<double>(n)) return n - 1;
+  return static_cast<int>(u);
+}
+
 std::string fmt(double v) {
   std::ostringstream s;
   s.precision(6);
@@ -580,9 +589,9 @@ struct Simulation::Impl {
     cellStart.assign(nCells + 1, 0);
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (std::int64_t i = 0; i < npi; ++i) {
-      const int ix = std::clamp(static_cast<int>((kin[kStride * i] + R) / cellX), 0, gridNx - 1);
-      const int iy = std::clamp(static_cast<int>((kin[kStride * i + 1] + R) / cellY), 0, gridNy - 1);
-      const int iz = std::clamp(static_cast<int>((kin[kStride * i + 2] + 0.5 * L) / cellZ), 0, gridNz - 1);
+      const int ix = cellIndex((kin[kStride * i] + R) / cellX, gridNx);
+      const int iy = cellIndex((kin[kStride * i + 1] + R) / cellY, gridNy);
+      const int iz = cellIndex((kin[kStride * i + 2] + 0.5 * L) / cellZ, gridNz);
       cellOf[i] = (ix * gridNy + iy) * gridNz + iz;
     }
     for (std::size_t i = 0; i < np; ++i) ++cellStart[cellOf[i] + 1];
