@@ -1,14 +1,10 @@
 #include "render/image_io.h"
 
 #include <vtkCommand.h>
-#include <vtkDataArray.h>
 #include <vtkErrorCode.h>
-#include <vtkExecutive.h>
 #include <vtkImageData.h>
-#include <vtkJPEGReader.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
-#include <vtkPointData.h>
 #include <vtkType.h>
 
 #include <cstdio>  // before jpeglib.h, which uses FILE
@@ -174,6 +170,7 @@ struct JpegErrorJump {
   jpeg_error_mgr manager;
   std::jmp_buf jump;
   char message[JMSG_LENGTH_MAX] = "";
+  char warning[JMSG_LENGTH_MAX] = "";  // the first warning (level -1), kept for the caller
 };
 
 extern "C" void jpegErrorExit(j_common_ptr info) {
@@ -183,6 +180,11 @@ extern "C" void jpegErrorExit(j_common_ptr info) {
 }
 
 extern "C" void jpegNoMessages(j_common_ptr, int) {}
+
+extern "C" void jpegFirstWarning(j_common_ptr info, int level) {
+  auto* e = reinterpret_cast<JpegErrorJump*>(info->err);
+  if (level < 0 && e->warning[0] == '\0') (*info->err->format_message)(info, e->warning);
+}
 
 // The frame size as libjpeg itself reads it from the header (VTK's reader decodes with the
 // same libjpeg): our own marker walk stopped at bytes libjpeg skips, and VTK then allocated
@@ -259,58 +261,41 @@ Image decodePng(const std::filesystem::path& path, const std::string& file,
   return image;
 }
 
-// Decodes a JPEG file with VTK's reader, which catches libjpeg's errors itself.
-Image decodeJpeg(const std::filesystem::path& path) {
-  vtkNew<vtkJPEGReader> reader;
-  vtkNew<MessageCollector> messages;
-  reader->AddObserver(vtkCommand::ErrorEvent, messages);
-  reader->AddObserver(vtkCommand::WarningEvent, messages);
-  // The pipeline also reports a failed read ("returned failure for request"); keep it quiet.
-  vtkNew<MessageCollector> pipelineMessages;
-  reader->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, pipelineMessages);
-  reader->SetFileName(path.string().c_str());
-  reader->Update();
-  if (!messages->errors.empty() || reader->GetErrorCode() != vtkErrorCode::NoError) {
-    std::string why = joined(messages->errors);
-    if (why.empty()) why = "VTK error code " + std::to_string(reader->GetErrorCode());
-    throw ImageError(path, std::string("damaged or unreadable ") +
-                               reader->GetDescriptiveName() + ": " + why);
+// Decodes a JPEG held in memory with libjpeg (the same library VTK's reader wraps, which
+// leaked its buffers on a damaged file, found by fuzz_jpeg). Gray stays one channel, colour
+// comes out as RGB. libjpeg's errors jump back here; everything with a destructor is made
+// before the jump point, so none is skipped. A warning (a truncated file, whose rest libjpeg
+// fills with gray) is refused too.
+Image decodeJpeg(const std::filesystem::path& path, const std::string& file) {
+  jpeg_decompress_struct info;
+  JpegErrorJump err;
+  Image image;
+  std::vector<JSAMPROW> rows;
+  info.err = jpeg_std_error(&err.manager);
+  err.manager.error_exit = jpegErrorExit;
+  err.manager.emit_message = jpegFirstWarning;
+  if (setjmp(err.jump)) {
+    jpeg_destroy_decompress(&info);
+    throw ImageError(path, std::string("damaged JPEG: ") + err.message);
   }
-  // libjpeg reports a truncated file as a warning and fills the rest with gray: refuse it.
-  if (!messages->warnings.empty()) {
-    throw ImageError(path, std::string("damaged ") + reader->GetDescriptiveName() + ": " +
-                               joined(messages->warnings));
+  jpeg_create_decompress(&info);
+  jpeg_mem_src(&info, reinterpret_cast<const unsigned char*>(file.data()), static_cast<unsigned long>(file.size()));
+  jpeg_read_header(&info, TRUE);
+  if (info.jpeg_color_space == JCS_CMYK || info.jpeg_color_space == JCS_YCCK) {
+    jpeg_destroy_decompress(&info);
+    throw ImageError(path, "a CMYK JPEG; save the photo as RGB or gray");
   }
-
-  vtkImageData* data = reader->GetOutput();
-  int dims[3] = {0, 0, 0};
-  data->GetDimensions(dims);
-  vtkDataArray* scalars = data->GetPointData() ? data->GetPointData()->GetScalars() : nullptr;
-  if (dims[0] <= 0 || dims[1] <= 0 || !scalars || scalars->GetNumberOfTuples() == 0) {
-    throw ImageError(path, "the file holds no pixels (empty image)");
+  info.out_color_space = info.num_components == 1 ? JCS_GRAYSCALE : JCS_RGB;
+  jpeg_start_decompress(&info);
+  image = Image(static_cast<int>(info.output_width), static_cast<int>(info.output_height), info.output_components);
+  rows.resize(info.output_height);
+  for (JDIMENSION y = 0; y < info.output_height; ++y) rows[y] = image.at(0, static_cast<int>(y));
+  while (info.output_scanline < info.output_height) {
+    jpeg_read_scanlines(&info, rows.data() + info.output_scanline, info.output_height - info.output_scanline);
   }
-  if (dims[2] != 1) {
-    throw ImageError(path, "a 3D image of " + std::to_string(dims[2]) +
-                               " slices, expected a single 2D image");
-  }
-  const int channels = scalars->GetNumberOfComponents();
-  if (channels < 1 || channels > 4) {
-    throw ImageError(path, std::to_string(channels) + " channels per pixel, expected 1-4");
-  }
-  if (scalars->GetDataType() != VTK_UNSIGNED_CHAR) {
-    throw ImageError(path, std::string("sample type ") + scalars->GetDataTypeAsString() +
-                               ", expected 8-bit unsigned");
-  }
-
-  Image image(dims[0], dims[1], channels);
-  const std::size_t rowValues = static_cast<std::size_t>(dims[0]) * channels;
-  for (int yVtk = 0; yVtk < dims[1]; ++yVtk) {
-    // VTK's row 0 is the bottom of the picture; ours is the top.
-    std::uint8_t* dst = image.at(0, dims[1] - 1 - yVtk);
-    const std::size_t first = static_cast<std::size_t>(yVtk) * rowValues;
-    std::memcpy(dst, static_cast<const std::uint8_t*>(scalars->GetVoidPointer(0)) + first,
-                rowValues);
-  }
+  jpeg_finish_decompress(&info);
+  jpeg_destroy_decompress(&info);
+  if (err.warning[0] != '\0') throw ImageError(path, std::string("damaged JPEG: ") + err.warning);
   return image;
 }
 
@@ -344,7 +329,7 @@ Image readImage(const std::filesystem::path& path, const ReadOptions& options) {
       static_cast<unsigned char>(contents[1]) == 0xD8 &&
       static_cast<unsigned char>(contents[2]) == 0xFF) {
     checkPixelLimit(path, "JPEG", jpegFrameSize(path, contents), options.maxPixels);
-    return decodeJpeg(path);
+    return decodeJpeg(path, contents);
   }
   throw ImageError(path, "not an image: neither PNG nor JPEG (" + std::to_string(bytes) +
                              " bytes, no PNG or JPEG signature at the start)");
