@@ -93,8 +93,10 @@ ref="$bin/e2e_ci"
 if [ ! -f "$ref/figures/.done" ]; then
   ref="$work/make"
   log "no EndToEnd output: running the ci study with make into $ref"
+  m0=$(date +%s)
   "$drumseg" plan "$study" --out "$ref" >/dev/null
   make --no-print-directory -j2 -f "$ref/study.mk" all >"$work/make.log" 2>&1 || fail "make study failed ($work/make.log)"
+  log "make study took $(($(date +%s) - m0)) s"
 fi
 
 # Bad input first: an unknown partition is refused by sbatch and reported, nothing stays queued.
