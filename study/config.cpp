@@ -81,7 +81,11 @@ std::string rangeText(const KeyDef& d) {
   }
   // A double cannot hold 2^64 - 1 (it rounds up to 2^64, which strtoull refuses): print it exactly.
   if (d.type == Type::Unsigned && d.hi >= 1.8e19) {
-    return "[" + formatNumber(d.lo) + ", " + std::to_string(std::numeric_limits<std::uint64_t>::max()) + "]";
+    std::string range(1, '[');  // appended piece by piece: g++ 12 warns falsely (-Wrestrict) on "[" + s
+    range += formatNumber(d.lo);
+    range += ", ";
+    range += std::to_string(std::numeric_limits<std::uint64_t>::max());
+    return range + "]";
   }
   auto num = [&](double v) {
     if (std::isinf(v)) return std::string(v > 0 ? "inf" : "-inf");

@@ -152,7 +152,10 @@ std::string submitOne(const sl::ScriptPaths& paths, const sl::Options& o, const 
 
 std::string commandText(const sl::ScriptPaths& paths, const sl::Options& o, const sl::Submission& s) {
   std::string t = "sbatch";
-  for (const auto& a : sl::sbatchArgs(paths, o, s)) t += " " + sl::shellWord(a);
+  for (const auto& a : sl::sbatchArgs(paths, o, s)) {
+    t += ' ';
+    t += sl::shellWord(a);
+  }
   return t;
 }
 

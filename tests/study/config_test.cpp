@@ -280,7 +280,9 @@ TEST(StudyConfig, SeedRangeIsTheRangeThatIsAccepted) {
   writeText(f, edited("  seed: 7\n", "  seed: 18446744073709551616\n"));  // 2^64
   EXPECT_NE(errorOf(f).find("allowed range [0, 18446744073709551615]"), std::string::npos) << errorOf(f);
   for (const auto& k : knownKeys()) {
-    if (k.key == "fill.seed") EXPECT_EQ(k.range, "[0, 18446744073709551615]");
+    if (k.key == "fill.seed") {
+      EXPECT_EQ(k.range, "[0, 18446744073709551615]");
+    }
   }
 }
 

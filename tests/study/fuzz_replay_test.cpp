@@ -57,7 +57,9 @@ void replayAll(const std::string& set) {
       ++files;
       EXPECT_NO_THROW(replay(target, file));
     }
-  if (set == "corpus") EXPECT_GE(files, 30) << "the seed corpora are missing";
+  if (set == "corpus") {
+    EXPECT_GE(files, 30) << "the seed corpora are missing";
+  }
 }
 
 TEST(FuzzReplay, EveryCorpusFileIsAcceptedOrRefusedWithItsDocumentedError) { replayAll("corpus"); }

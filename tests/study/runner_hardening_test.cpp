@@ -259,7 +259,9 @@ TEST(Plan, CopiedOutputFolderIsSelfContained) {
   for (std::size_t i = 0; i < again.runs.size(); ++i) EXPECT_EQ(again.runs[i].id, p.study.runs[i].id);
 
   // Run from the scratch folder with a relative -f, as the top-level Makefile does.
-  const Shell s = shell("cd " + d.path().string() + " && make -n -f copy/study.mk all DRUMSEG=/bin/echo");
+  // Without the MAKEFLAGS of a `make test` around us: a sub-make would print "Entering directory".
+  const Shell s = shell("cd " + d.path().string() +
+                        " && env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -n -f copy/study.mk all DRUMSEG=/bin/echo");
   ASSERT_EQ(s.rc, 0) << s.out;
   EXPECT_EQ(s.out.find(p.outDir.string()), std::string::npos) << s.out;
   std::istringstream words(s.out);
