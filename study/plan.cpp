@@ -151,7 +151,7 @@ void estimateCost(const StudySpec& st, const fs::path& outDir, const PlanOptions
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::ostringstream s;
     s << "engine_version " << engineVersion() << "\nmeasured " << utcNow() << "\nhow probe of " << st.runs.size()
-      << " runs, " << std::setprecision(3) << wall << " s\n" << std::setprecision(6);
+      << " runs, " << std::setprecision(3) << wall << " s\n" << std::setprecision(17);  // rates exactly
     for (const auto& [id, rate] : rates) s << "run_" << id << " " << rate << "\n";
     writeIfChanged(speedFile, s.str());
     cost.speedSource = "probed now on each run's beads (" + formatDuration(wall) + ")";

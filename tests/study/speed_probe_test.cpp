@@ -38,7 +38,7 @@ TEST(SpeedProbe, EachRunGetsItsOwnRateStoredAndReused) {
     ASSERT_NE(at, std::string::npos) << stored;
     const double rate = std::stod(stored.substr(at + r.id.size() + 5));
     EXPECT_GT(rate, 1e5);  // a few hundred beads on any core of this decade
-    EXPECT_NEAR(s, (nBig + nSmall) * static_cast<double>(frameSchedule(r).totalSteps()) / rate, 1e-5 * s);  // stored to 6 digits
+    EXPECT_NEAR(s, (nBig + nSmall) * static_cast<double>(frameSchedule(r).totalSteps()) / rate, 1e-12 * s);
   }
   // Planned again: the stored probe, nothing measured.
   std::ostringstream again;
