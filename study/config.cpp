@@ -428,24 +428,35 @@ struct Document {
   Location matrixLoc;
 };
 
+// A walk over the mappings and lists of one file. Each is visited once: aliases can share a
+// node many times over (an alias bomb) or contain themselves (&a [*a]), found by fuzz_yaml.
+struct KeyWalk {
+  const std::string& file;
+  Problems& pr;
+  std::vector<YAML::Node> seen;
+};
+
 // YAML says the keys of a mapping are unique, but yaml-cpp keeps every repeat and a lookup
 // takes one of them: a repeated key or section would silently override the other.
-void findRepeatedKeys(const YAML::Node& n, const std::string& prefix, const std::string& file, Problems& pr) {
+void findRepeatedKeys(const YAML::Node& n, const std::string& prefix, KeyWalk& w) {
+  if (!n.IsSequence() && !n.IsMap()) return;
+  for (const YAML::Node& s : w.seen)
+    if (s.is(n)) return;
+  w.seen.push_back(n);
   if (n.IsSequence()) {
-    for (const auto& x : n) findRepeatedKeys(x, prefix, file, pr);
+    for (const auto& x : n) findRepeatedKeys(x, prefix, w);
     return;
   }
-  if (!n.IsMap()) return;
   std::map<std::string, int> firstLine;
   for (auto it = n.begin(); it != n.end(); ++it) {
     if (!it->first.IsScalar()) continue;
     const std::string key = prefix + it->first.Scalar();
     const int line = it->first.Mark().line + 1;
     if (auto [at, fresh] = firstLine.emplace(key, line); !fresh) {
-      pr.add(file + ":" + std::to_string(line) + ": key '" + key + "' repeated (first at line " +
-             std::to_string(at->second) + "); each key may appear once, merge the two");
+      w.pr.add(w.file + ":" + std::to_string(line) + ": key '" + key + "' repeated (first at line " +
+               std::to_string(at->second) + "); each key may appear once, merge the two");
     }
-    findRepeatedKeys(it->second, key + ".", file, pr);
+    findRepeatedKeys(it->second, key + ".", w);
   }
 }
 
@@ -522,7 +533,8 @@ YAML::Node loadYaml(const std::string& path) {
   }
   Problems pr;
   YAML::Node root = docs.empty() ? YAML::Node() : docs.front();
-  findRepeatedKeys(root, "", path, pr);
+  KeyWalk walk{path, pr, {}};
+  findRepeatedKeys(root, "", walk);
   pr.throwIfAny();
   return root;
 }

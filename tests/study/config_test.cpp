@@ -315,6 +315,33 @@ TEST(StudyConfig, LineStartingWithACommaIsRefusedBeforeYamlCppLoopsOnIt) {
   EXPECT_NE(errorOf(f).find(f + ":17: YAML syntax error: a line starting with ','"), std::string::npos) << errorOf(f);
 }
 
+TEST(StudyConfig, AliasesThatRepeatOrContainThemselvesEndTheCheck) {
+  ScratchDir d("aliases");
+  const std::string f = d.file("s.yaml");
+  // fuzz_yaml: a list that holds itself recursed without end (a stack overflow), and aliases
+  // nine deep of nine each would be 9^9 walks; each node is walked once.
+  writeText(f, std::string(kStudy) + "x: &b [1, *b]\n");
+  EXPECT_NE(errorOf(f).find(f + ":16: unknown key 'x'"), std::string::npos) << errorOf(f);
+  std::string bomb = "y0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
+  for (int k = 1; k < 10; ++k) {
+    const std::string p = "*a" + std::to_string(k - 1), n = std::to_string(k);
+    // Appended piece by piece: g++ 12 warns falsely (-Wrestrict) on "literal" + std::string.
+    bomb += 'y';
+    bomb += n;
+    bomb += ": &a";
+    bomb += n;
+    bomb += " [";
+    bomb += p;
+    for (int j = 0; j < 8; ++j) {
+      bomb += ", ";
+      bomb += p;
+    }
+    bomb += "]\n";
+  }
+  writeText(f, std::string(kStudy) + bomb);
+  EXPECT_NE(errorOf(f).find(f + ":16: unknown key 'y0'"), std::string::npos);
+}
+
 TEST(StudyConfig, ShippedStudiesAreValid) {
   for (const char* name : {"ci", "reduced", "paper"}) {
     const std::string path = std::string(DRUMSEG_SOURCE_DIR) + "/studies/" + name + ".yaml";
