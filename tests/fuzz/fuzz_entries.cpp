@@ -58,16 +58,25 @@ Outcome restoreBytes(const std::vector<std::uint8_t>& bytes) {
 
 }  // namespace
 
+// The process's scratch folder, removed when the process exits normally.
+struct ScratchFolder {
+  fs::path path;
+  ~ScratchFolder() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
 std::string scratchFile(const std::string& name) {
-  static const fs::path dir = [] {
+  static const ScratchFolder dir{[] {
     std::error_code ec;
     const fs::path shm = "/dev/shm";
     fs::path base = fs::is_directory(shm, ec) && ::access(shm.c_str(), W_OK) == 0 ? shm : fs::temp_directory_path();
     fs::path d = base / ("drumseg-fuzz-" + std::to_string(::getpid()));
     fs::create_directories(d);
     return d;
-  }();
-  return (dir / name).string();
+  }()};
+  return (dir.path / name).string();
 }
 
 void writeScratch(const std::string& path, const std::uint8_t* data, std::size_t size) {
