@@ -1,5 +1,8 @@
 #include "study/config.h"
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -494,6 +497,42 @@ int strayCommaLine(const std::string& text) {
   return 0;
 }
 
+// yaml-cpp 0.7 never returns from some malformed texts (a tag before a ',', "!a,", and others
+// fuzz_yaml keeps finding) and can overflow its stack on others. So the text is parsed first in
+// a child process with a time limit; only a text that parses there, in time, is parsed here.
+void requireYamlParserFinishes(const std::string& path, const std::string& text) {
+  constexpr int kLimit_ms = 5000;  // a study file parses in milliseconds
+  const pid_t pid = ::fork();
+  if (pid < 0) return;  // no child to spare: parse without the guard
+  if (pid == 0) {
+    try {
+      YAML::LoadAll(text);
+    } catch (...) {
+      // A syntax error is reported by the parse in the parent.
+    }
+    ::_exit(0);
+  }
+  int status = 0;
+  for (int waited_ms = 0;; ++waited_ms) {
+    const pid_t done = ::waitpid(pid, &status, WNOHANG);
+    if (done == pid) break;
+    if (done < 0) return;
+    if (waited_ms >= kLimit_ms) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      throw StudyError(path + ": YAML syntax error: the YAML parser (yaml-cpp) did not finish within " +
+                       std::to_string(kLimit_ms / 1000) + " s on this file; it loops on some malformed YAML " +
+                       "(a stray ',' or a tag where a value should be): check the file's syntax");
+    }
+    ::usleep(1000);
+  }
+  if (WIFSIGNALED(status)) {
+    throw StudyError(path + ": YAML syntax error: the YAML parser (yaml-cpp) crashed on this file (signal " +
+                     std::to_string(WTERMSIG(status)) + "), as it does on some malformed or deeply nested YAML: " +
+                     "check the file's syntax");
+  }
+}
+
 // The line of the '---' that starts the second document (a first '---' may open the first).
 int secondDocumentLine(const std::string& text) {
   int line = 0, markers = 0, lastMarker = 1;
@@ -521,6 +560,7 @@ YAML::Node loadYaml(const std::string& path) {
     throw StudyError(path + ":" + std::to_string(line) + ": YAML syntax error: a line starting with ',' outside " +
                      "[ ] or { } (a list's values go inside its brackets; quote a text that starts with ',')");
   }
+  requireYamlParserFinishes(path, text);
   std::vector<YAML::Node> docs;
   try {
     docs = YAML::LoadAll(text);

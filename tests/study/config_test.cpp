@@ -1,6 +1,7 @@
 // Study files: validation messages (file:line: key = value: range), matrix expansion, ids.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <set>
@@ -340,6 +341,18 @@ TEST(StudyConfig, AliasesThatRepeatOrContainThemselvesEndTheCheck) {
   }
   writeText(f, std::string(kStudy) + bomb);
   EXPECT_NE(errorOf(f).find(f + ":16: unknown key 'y0'"), std::string::npos);
+}
+
+TEST(StudyConfig, TextsTheYamlParserNeverFinishesAreRefused) {
+  ScratchDir d("yaml_hang");
+  const std::string f = d.file("s.yaml");
+  // fuzz_yaml: yaml-cpp 0.7 loops forever on "!Si," (a tag, then ','); the study is refused
+  // within the parse's time limit instead.
+  writeText(f, "!Si,");
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_NE(errorOf(f).find(f + ": YAML syntax error: the YAML parser (yaml-cpp) did not finish within 5 s"),
+            std::string::npos) << errorOf(f);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 30.0);
 }
 
 TEST(StudyConfig, ShippedStudiesAreValid) {
