@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -17,6 +18,7 @@
 #include <functional>
 #include <iterator>
 #include <limits>
+#include <mutex>
 #include <numbers>
 #include <set>
 #include <sstream>
@@ -501,7 +503,18 @@ int strayCommaLine(const std::string& text) {
 // fuzz_yaml keeps finding) and can overflow its stack on others. So the text is parsed first in
 // a child process with a time limit; only a text that parses there, in time, is parsed here.
 void requireYamlParserFinishes(const std::string& path, const std::string& text) {
-  constexpr int kLimit_ms = 5000;  // a study file parses in milliseconds
+  constexpr int kLimit_ms = 2000;  // a study file parses in milliseconds
+  // A text found hanging is refused at once the next time (one file is read by several loaders).
+  static std::mutex hungMutex;
+  static std::set<std::uint64_t> hung;
+  const std::uint64_t key = fnv1a64(text);
+  const std::string tooLong = path + ": YAML syntax error: the YAML parser (yaml-cpp) did not finish within " +
+                              std::to_string(kLimit_ms / 1000) + " s on this file; it loops on some malformed " +
+                              "YAML (a stray ',' or a tag where a value should be): check the file's syntax";
+  {
+    std::lock_guard<std::mutex> lock(hungMutex);
+    if (hung.count(key)) throw StudyError(tooLong);
+  }
   const pid_t pid = ::fork();
   if (pid < 0) return;  // no child to spare: parse without the guard
   if (pid == 0) {
@@ -513,16 +526,17 @@ void requireYamlParserFinishes(const std::string& path, const std::string& text)
     ::_exit(0);
   }
   int status = 0;
-  for (int waited_ms = 0;; ++waited_ms) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(kLimit_ms);
+  while (true) {
     const pid_t done = ::waitpid(pid, &status, WNOHANG);
     if (done == pid) break;
     if (done < 0) return;
-    if (waited_ms >= kLimit_ms) {
+    if (std::chrono::steady_clock::now() >= deadline) {
       ::kill(pid, SIGKILL);
       ::waitpid(pid, &status, 0);
-      throw StudyError(path + ": YAML syntax error: the YAML parser (yaml-cpp) did not finish within " +
-                       std::to_string(kLimit_ms / 1000) + " s on this file; it loops on some malformed YAML " +
-                       "(a stray ',' or a tag where a value should be): check the file's syntax");
+      std::lock_guard<std::mutex> lock(hungMutex);
+      hung.insert(key);
+      throw StudyError(tooLong);
     }
     ::usleep(1000);
   }

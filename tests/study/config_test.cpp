@@ -350,7 +350,7 @@ TEST(StudyConfig, TextsTheYamlParserNeverFinishesAreRefused) {
   // within the parse's time limit instead.
   writeText(f, "!Si,");
   const auto t0 = std::chrono::steady_clock::now();
-  EXPECT_NE(errorOf(f).find(f + ": YAML syntax error: the YAML parser (yaml-cpp) did not finish within 5 s"),
+  EXPECT_NE(errorOf(f).find(f + ": YAML syntax error: the YAML parser (yaml-cpp) did not finish within 2 s"),
             std::string::npos) << errorOf(f);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 30.0);
 }
