@@ -335,6 +335,17 @@ Image readImage(const std::filesystem::path& path, const ReadOptions& options) {
                              " bytes, no PNG or JPEG signature at the start)");
 }
 
+Image enlarged(const Image& in, int minWidth_px) {
+  const int k = std::max(1, minWidth_px / std::max(1, in.width));
+  if (k == 1) return in;
+  Image out(in.width * k, in.height * k, in.channels);
+  for (int y = 0; y < out.height; ++y)
+    for (int x = 0; x < out.width; ++x)
+      for (int c = 0; c < in.channels; ++c)
+        out.pixels[out.index(x, y) + c] = in.pixels[in.index(x / k, y / k) + c];
+  return out;
+}
+
 void writePng(const Image& image, const std::filesystem::path& path) {
   if (image.channels < 1 || image.channels > 4) {
     throw ImageError(path, "cannot write " + std::to_string(image.channels) +

@@ -59,6 +59,11 @@ struct ReadOptions {
 // is not a PNG/JPEG, is damaged, has no pixels, or holds more than options.maxPixels pixels.
 Image readImage(const std::filesystem::path& path, const ReadOptions& options = {});
 
+// Pixel replication by the whole factor that makes `in` at least minWidth_px wide (itself when
+// it already is): a picture analysed at the paper's scale (5.76 px/mm, a few hundred pixels for
+// a small drum) made readable in a figure set, every pixel kept.
+Image enlarged(const Image& in, int minWidth_px);
+
 // Writes a PNG atomically: to "<path>.tmp" first, then renamed over `path`, so a reader never
 // sees a half-written file. Throws ImageError for an empty or inconsistent image (pixels.size()
 // != width * height * channels, channels outside 1-4) or a failed write.

@@ -93,19 +93,6 @@ render::Rgb paletteColour(std::size_t k) {
 
 std::string rpmText(double rpm) { return fmt(rpm, "%g") + " rpm"; }
 
-// Pixel-doubling to at least minWidth_px, so that a picture analysed at the paper's scale
-// (5.76 px/mm: a few hundred pixels for a small drum) is readable in the figure set.
-render::Image enlarge(const render::Image& in, int minWidth_px) {
-  const int k = std::max(1, minWidth_px / std::max(1, in.width));
-  if (k == 1) return in;
-  render::Image out(in.width * k, in.height * k, in.channels);
-  for (int y = 0; y < out.height; ++y)
-    for (int x = 0; x < out.width; ++x)
-      for (int c = 0; c < in.channels; ++c)
-        out.pixels[out.index(x, y) + c] = in.pixels[in.index(x / k, y / k) + c];
-  return out;
-}
-
 // Where each run stands, as `drumseg status` says; none where the folder is not planned.
 std::map<std::string, RunState> runStates(const StudySpec& study, const fs::path& outDir) {
   std::map<std::string, RunState> states;
@@ -411,8 +398,8 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
              frameArrays(reader, reader.frameCount() - 1, pos, d, small);
              const auto v = imaging::validatePhotoMethod(pos, d, small, e.a.radius_m,
                                                          e.a.length_m, photoOptionsFor(e));
-             render::writePng(enlarge(imaging::validationFigure(v), 1200), p);
-             render::writePng(enlarge(v.photo, 1200), figDir / "photo_like_render.png");
+             render::writePng(render::enlarged(imaging::validationFigure(v), 1200), p);
+             render::writePng(render::enlarged(v.photo, 1200), figDir / "photo_like_render.png");
              const auto& w = v.whole;
              const auto& s = v.subImageTotals;
              // The sub-image column is empty when the picture is too small for 150 px windows.

@@ -35,18 +35,6 @@ fs::path scratch() {
   return dir.path;
 }
 
-// study/figures.cpp's enlarge(): pixel replication by the whole factor that makes the picture at
-// least minWidth_px wide.
-render::Image enlarge(const render::Image& in, int minWidth_px) {
-  const int k = std::max(1, minWidth_px / std::max(1, in.width));
-  if (k == 1) return in;
-  render::Image out(in.width * k, in.height * k, in.channels);
-  for (int y = 0; y < out.height; ++y)
-    for (int x = 0; x < out.width; ++x)
-      for (int c = 0; c < in.channels; ++c)
-        out.pixels[out.index(x, y) + c] = in.pixels[in.index(x / k, y / k) + c];
-  return out;
-}
 
 struct Published {
   fs::path file;
@@ -76,7 +64,7 @@ Published publish(double R, double L, const std::string& name,
   o.mixing.grid.minOccupancy = 5;
   Published p;
   p.truth = imaging::validatePhotoMethod(bed.position_m, bed.diameter_m, bed.isSmall, R, L, o);
-  const render::Image big = enlarge(p.truth.photo, 1200);
+  const render::Image big = render::enlarged(p.truth.photo, 1200);
   p.scale = big.width / p.truth.photo.width;
   p.file = scratch() / (name + ".png");
   render::writePng(big, p.file);
