@@ -118,13 +118,13 @@ bool writeStudyCopy(const StudySpec& st, const std::string& studyPath, const fs:
   throw std::runtime_error(copy.string() + ": the copy of " + studyPath + " does not give the same runs (a drumseg bug)");
 }
 
+}  // namespace
+
 std::string selfExecutable() {
   std::error_code ec;
   fs::path p = fs::read_symlink("/proc/self/exe", ec);
   return ec ? std::string("drumseg") : p.string();
 }
-
-}  // namespace
 
 double CostEstimate::coreHours() const {
   double runs_s = 0;

@@ -50,6 +50,9 @@ struct PlanResult {
 PlanResult planStudy(const std::string& studyPath, const std::filesystem::path& outDir, const PlanOptions& options,
                      std::ostream& console);
 
+// This executable's path (what study.mk and the Slurm scripts call), or "drumseg".
+std::string selfExecutable();
+
 // Writes `text` to `path` only if the file is missing or differs (keeps make timestamps).
 bool writeIfChanged(const std::filesystem::path& path, const std::string& text);
 

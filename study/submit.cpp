@@ -195,7 +195,7 @@ int submitCommand(const std::vector<std::string>& in) {
   const fs::path outDir = p.planned.outDir;
   p.slurmDir = outDir / "slurm";
   fs::create_directories(p.slurmDir / "logs");
-  p.paths = {fs::read_symlink("/proc/self/exe"), outDir, fs::absolute(studyPath).lexically_normal(), st.name};
+  p.paths = {selfExecutable(), outDir, fs::absolute(studyPath).lexically_normal(), st.name};
 
   // What the queue already holds of this study.
   const std::vector<sl::LedgerEntry> ledger = sl::readLedger(p.slurmDir / "jobs.tsv");
