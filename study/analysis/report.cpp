@@ -70,21 +70,28 @@ Finding verdict(std::string claim, bool tested, bool ok, std::string evidence) {
 }  // namespace
 
 std::string summaryCsvHeader() {
-  return "run,rpm,volume_ratio,froude,regime,repose_angle_deg,repose_spread_deg,"
-         "weighted_lacey_bulk,weighted_lacey_surface,lacey_bulk,lacey_surface,petals,"
+  return "run,case,replicate,rpm,volume_ratio,froude,regime,airborne_fraction,rest_fraction,"
+         "surface_bend_deg,carried_fraction,repose_angle_deg,repose_spread_deg,"
+         "weighted_lacey_bulk,weighted_lacey_surface,weighted_lacey_bulk_grid_mean,"
+         "weighted_lacey_bulk_grid_spread,weighted_lacey_surface_grid_mean,"
+         "weighted_lacey_surface_grid_spread,lacey_bulk,lacey_surface,petals,"
          "radial_segregation,active_layer_thickness_m,steady_state_time_s,"
-         "steady_state_revolutions";
+         "steady_state_revolutions,run_revolutions,run_time_s";
 }
 
 std::string summaryCsvRow(const RunSummary& r) {
   std::ostringstream s;
-  s << csvField(r.run) << ',' << fmt(r.rpm) << ',' << fmt(r.volumeRatio) << ',' << fmt(r.froude)
-    << ',' << csvField(r.regime) << ',' << fmt(r.reposeAngle_deg) << ','
-    << fmt(r.reposeSpread_deg) << ',' << fmt(r.weightedLaceyBulk) << ','
-    << fmt(r.weightedLaceySurface) << ',' << fmt(r.laceyBulk) << ',' << fmt(r.laceySurface)
-    << ',' << r.petals << ',' << fmt(r.radialSegregation) << ','
+  s << csvField(r.run) << ',' << csvField(r.caseLabel) << ',' << r.replicate << ','
+    << fmt(r.rpm) << ',' << fmt(r.volumeRatio) << ',' << fmt(r.froude) << ','
+    << csvField(r.regime) << ',' << fmt(r.airborneFraction) << ',' << fmt(r.restFraction) << ','
+    << fmt(r.surfaceBend_deg) << ',' << fmt(r.carriedFraction) << ',' << fmt(r.reposeAngle_deg)
+    << ',' << fmt(r.reposeSpread_deg) << ',' << fmt(r.weightedLaceyBulk) << ','
+    << fmt(r.weightedLaceySurface) << ',' << fmt(r.weightedLaceyBulkGridMean) << ','
+    << fmt(r.weightedLaceyBulkGridSpread) << ',' << fmt(r.weightedLaceySurfaceGridMean) << ','
+    << fmt(r.weightedLaceySurfaceGridSpread) << ',' << fmt(r.laceyBulk) << ','
+    << fmt(r.laceySurface) << ',' << r.petals << ',' << fmt(r.radialSegregation) << ','
     << fmt(r.activeLayerThickness_m) << ',' << fmt(r.steadyStateTime_s) << ','
-    << fmt(r.steadyStateRevolutions);
+    << fmt(r.steadyStateRevolutions) << ',' << fmt(r.runRevolutions) << ',' << fmt(r.runTime_s);
   return s.str();
 }
 

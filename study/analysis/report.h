@@ -16,11 +16,22 @@ struct RunSummary {
   double rpm = 0;                     // drum speed
   double volumeRatio = 0;             // small : big solid volume
   double froude = 0;                  // R omega^2 / g
-  std::string regime;                 // regimeName(flowRegime(froude))
+  std::string caseLabel;              // the matrix point without the replicate (groups replicates)
+  int replicate = 0;                  // 0-based replicate number (run.replicates)
+  // Flow regime measured from the run's own frames (regime_measure.h), and what it measured.
+  std::string regime;
+  double airborneFraction = 0;        // mean share of beads in free flight, steady frames
+  double restFraction = 0;            // share of steady frames with the bed at rest in the drum
+  double surfaceBend_deg = 0;         // mean bend of the free surface (flat = 0)
+  double carriedFraction = 0;         // mean share of beads carried over the top by the wall
   double reposeAngle_deg = 0;         // steady-state mean dynamic angle of repose
   double reposeSpread_deg = 0;        // its standard deviation over the steady-state frames
   double weightedLaceyBulk = 0;       // final M (eq. 8), all beads: 0 = mixed
   double weightedLaceySurface = 0;    // final M, front layer
+  // The same M averaged over the grid offsets of analysis.grid_offsets (mixing.h), and its
+  // spread (max - min of the steady-state means over the offsets). The verdicts use the mean.
+  double weightedLaceyBulkGridMean = 0, weightedLaceyBulkGridSpread = 0;
+  double weightedLaceySurfaceGridMean = 0, weightedLaceySurfaceGridSpread = 0;
   double laceyBulk = 0;               // final classical Lacey index, all beads: 1 = random
   double laceySurface = 0;            // final classical Lacey index, front layer
   int petals = 0;                     // sun-pattern petals (petals.h)
@@ -28,6 +39,8 @@ struct RunSummary {
   double activeLayerThickness_m = 0;  // from the normal-line velocity profile (fields.h)
   double steadyStateTime_s = 0;       // start of the steady state of M (series.h), NaN: none
   double steadyStateRevolutions = 0;  // the same in drum revolutions
+  double runRevolutions = 0;          // length of the run (a missing steady state is "none
+  double runTime_s = 0;               //   within runRevolutions / runTime_s")
 };
 
 std::string summaryCsvHeader();               // the column names, comma-separated, no newline
