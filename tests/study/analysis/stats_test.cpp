@@ -1,0 +1,95 @@
+// Confidence intervals against hand-computed values and Student t tables.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "study/analysis/stats.h"
+
+namespace drumseg::analysis {
+namespace {
+
+TEST(Stats, StudentQuantileMatchesTheTable) {
+  // Two-sided 95 % and 90 % critical values, e.g. Abramowitz & Stegun Table 26.10.
+  EXPECT_NEAR(studentQuantile(0.975, 1), 12.7062047, 1e-6);
+  EXPECT_NEAR(studentQuantile(0.975, 2), 4.30265273, 1e-7);
+  EXPECT_NEAR(studentQuantile(0.975, 4), 2.77644511, 1e-7);
+  EXPECT_NEAR(studentQuantile(0.975, 10), 2.22813885, 1e-7);
+  EXPECT_NEAR(studentQuantile(0.975, 30), 2.04227246, 1e-7);
+  EXPECT_NEAR(studentQuantile(0.95, 2), 2.91998558, 1e-7);
+  EXPECT_NEAR(studentQuantile(0.95, 9), 1.83311293, 1e-7);
+  EXPECT_NEAR(studentQuantile(0.975, 1e7), 1.95996398, 1e-6);  // the normal limit
+  EXPECT_NEAR(studentQuantile(0.025, 4), -2.77644511, 1e-7);  // symmetry
+  EXPECT_THROW(studentQuantile(1.0, 3), std::invalid_argument);
+  EXPECT_THROW(studentQuantile(0.9, 0), std::invalid_argument);
+}
+
+TEST(Stats, MeanIntervalIsTheHandComputedTInterval) {
+  // {1..5}: mean 3, s = sqrt(2.5), se = s / sqrt(5) = 0.70710678, t(0.975, 4) = 2.77644511.
+  const std::vector<double> v = {1, 2, 3, 4, 5};
+  const Interval r = meanInterval(v);
+  EXPECT_EQ(r.n, 5);
+  EXPECT_DOUBLE_EQ(r.value, 3);
+  EXPECT_NEAR(r.sd, std::sqrt(2.5), 1e-12);
+  EXPECT_NEAR(r.low, 3 - 1.96324316, 1e-7);
+  EXPECT_NEAR(r.high, 3 + 1.96324316, 1e-7);
+  EXPECT_DOUBLE_EQ(r.df, 4);
+  // NaN entries are not values; one value has no interval.
+  const std::vector<double> one = {2.0, std::nan("")};
+  const Interval s = meanInterval(one);
+  EXPECT_EQ(s.n, 1);
+  EXPECT_DOUBLE_EQ(s.value, 2.0);
+  EXPECT_TRUE(std::isnan(s.low) && std::isnan(s.high));
+  EXPECT_THROW(meanInterval(v, 1.5), std::invalid_argument);
+}
+
+TEST(Stats, WelchDifferenceWithEqualVariancesHasThePooledDegreesOfFreedom) {
+  // a = {1,2,3}, b = {5,6,7}: difference -4, se = sqrt(1/3 + 1/3), Welch df = 4 exactly.
+  const std::vector<double> a = {1, 2, 3}, b = {5, 6, 7};
+  const Interval r = differenceInterval(a, b);
+  EXPECT_DOUBLE_EQ(r.value, -4);
+  EXPECT_NEAR(r.df, 4, 1e-12);
+  const double half = 2.77644511 * std::sqrt(2.0 / 3.0);
+  EXPECT_NEAR(r.low, -4 - half, 1e-7);
+  EXPECT_NEAR(r.high, -4 + half, 1e-7);
+  EXPECT_TRUE(r.resolvedBelow(0));
+  EXPECT_FALSE(r.resolvedAbove(0));
+  const std::vector<double> single = {4};
+  EXPECT_TRUE(std::isnan(differenceInterval(a, single).low));
+}
+
+TEST(Stats, SlopeIntervalIsTheHandComputedRegression) {
+  // y = 1.1 x + 0 fits {(1,1),(2,3),(3,2),(4,5)}: SSE 2.7, df 2, se = sqrt(2.7 / 2 / 5).
+  const std::vector<double> x = {1, 2, 3, 4}, y = {1, 3, 2, 5};
+  const Interval r = slopeInterval(x, y);
+  EXPECT_NEAR(r.value, 1.1, 1e-12);
+  EXPECT_DOUBLE_EQ(r.df, 2);
+  const double half = 4.30265273 * std::sqrt(0.27);
+  EXPECT_NEAR(r.low, 1.1 - half, 1e-7);
+  EXPECT_NEAR(r.high, 1.1 + half, 1e-7);
+  EXPECT_FALSE(r.resolvedAbove(0));  // the interval spans 0: no resolved trend
+  const std::vector<double> flatX = {2, 2, 2};
+  EXPECT_TRUE(std::isnan(slopeInterval(flatX, std::vector<double>{1, 2, 3}).value));
+  EXPECT_THROW(slopeInterval(x, flatX), std::invalid_argument);
+}
+
+TEST(Stats, BootstrapIntervalSpansThePossibleResampledMeans) {
+  // {5, 7}: resampled means are 5, 6 or 7 (probabilities 1/4, 1/2, 1/4), so the 2.5 % and
+  // 97.5 % quantiles are 5 and 7.
+  const std::vector<double> two = {5, 7};
+  const Interval r = bootstrapMeanInterval(two);
+  EXPECT_DOUBLE_EQ(r.value, 6);
+  EXPECT_DOUBLE_EQ(r.low, 5);
+  EXPECT_DOUBLE_EQ(r.high, 7);
+  const std::vector<double> same = {7, 7, 7};
+  const Interval s = bootstrapMeanInterval(same);
+  EXPECT_DOUBLE_EQ(s.low, 7);
+  EXPECT_DOUBLE_EQ(s.high, 7);
+  // The same seed gives the same interval.
+  const std::vector<double> v = {5, 6, 7, 7, 9};
+  EXPECT_DOUBLE_EQ(bootstrapMeanInterval(v).low, bootstrapMeanInterval(v).low);
+}
+
+}  // namespace
+}  // namespace drumseg::analysis
