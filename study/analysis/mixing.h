@@ -26,10 +26,21 @@
 //                                          by chance). NaN when s0^2 - sR^2 <= 0 (one species
 //                                          only, or nbar <= 1): undefined there.
 //
-// Grid: cells of side cellSize_m with a corner at (-R, -R), covering the square [-R, R]^2
-// (ceil(2R / cellSize) cells per side). A particle belongs to the cell of its centre. A cell is
-// used when N_i >= minOccupancy; cells below that (near the free surface and the wall, mostly
-// empty) are skipped, as the paper's grid keeps only cells inside the bed.
+// Grid: cells of side cellSize_m with a corner at (-R - ox, -R - oy), (ox, oy) the grid's offset
+// (0 <= ox, oy < cellSize; the paper's grid has ox = oy = 0), covering the square [-R, R]^2
+// (ceil((2R + ox) / cellSize) cells along x, the same with oy along y: one more cell per side
+// where the shift needs it). A particle belongs to the cell of its centre. A cell is used when
+// N_i >= minOccupancy; cells below that (near the free surface and the wall, mostly empty) are
+// skipped, as the paper's grid keeps only cells inside the bed.
+//
+// Grid robustness: for a sparse bed M depends on where the grid starts (a cell cut by the free
+// surface or by a segregation boundary holds a different mix when shifted).
+// mixingOverOffsets() computes M over a stated set of offsets and reports each, their mean and
+// their spread (max - min). gridOffsets(cellSize, n) gives the sets used by the study:
+//   n = 1   the paper's grid only: (0, 0)
+//   n = 4   the default: the paper's grid and the three half-cell shifts, h = cellSize / 2:
+//           (0, 0), (h, 0), (0, h), (h, h)
+//   n = 16  quarter-cell shifts 4 x 4, q = cellSize / 4: (i q, j q), i, j = 0..3, i fastest.
 #pragma once
 
 #include <cstdint>
@@ -47,6 +58,8 @@ constexpr double kMaxCellsAcross = 4096;
 struct MixingGrid {
   double cellSize_m = 0.01;          // side of a square cell (paper Fig. 4)
   double minOccupancy = 10.0;        // cells with fewer equivalent small particles are skipped
+  double offsetX_m = 0.0;            // grid corner at (-R - offsetX_m, -R - offsetY_m),
+  double offsetY_m = 0.0;            //   each in [0, cellSize_m); 0 = the paper's grid
 };
 
 struct MixingResult {
@@ -60,12 +73,46 @@ struct MixingResult {
 // isSmall: 1 for the small species; dSmallRef_m: the diameter that defines one "equivalent small
 // particle" (a particle counts (d/dSmallRef)^3 equivalents).
 // Throws std::invalid_argument for spans of different sizes, a non-positive radius, reference
-// diameter or cell size, a cell size under 2 R / kMaxCellsAcross, a negative minOccupancy, an isSmall value other than 0/1, or a centre
-// outside the square [-R, R]^2 (naming the particle index and its position).
+// diameter or cell size, a cell size under 2 R / kMaxCellsAcross, a negative minOccupancy, an
+// offset outside [0, cellSize_m) (naming grid.offsetX_m or grid.offsetY_m), an isSmall value
+// other than 0/1, or a centre outside the square [-R, R]^2 (naming the particle index and its
+// position).
 // With no used cell, every field is 0 except lacey (NaN).
 MixingResult mixingIndex(std::span<const Eigen::Vector2d> xy, std::span<const double> diameter_m,
                          std::span<const std::uint8_t> isSmall, double drumRadius_m,
                          double dSmallRef_m, const MixingGrid& grid);
+
+// One placement of the grid: its corner at (-R - x_m, -R - y_m).
+struct GridOffset {
+  double x_m = 0.0, y_m = 0.0;
+};
+
+// The offset sets of the header comment: count 1, 4 (default) or 16. Throws
+// std::invalid_argument for another count or a cell size that is not finite and > 0.
+std::vector<GridOffset> gridOffsets(double cellSize_m, int count = 4);
+
+// M over a set of grid offsets.
+struct GridMixing {
+  std::vector<GridOffset> offsets;
+  std::vector<MixingResult> results;  // per offset, in the order of `offsets`
+  double mean = 0;    // mean of results[k].weightedLacey over the offsets
+  double spread = 0;  // max - min of results[k].weightedLacey over the offsets
+};
+
+// mixingIndex() at each of `offsets` (each replaces grid.offsetX_m / offsetY_m); results[k] is
+// bit-for-bit mixingIndex() with that offset. The particles are checked and weighted once.
+// Throws as mixingIndex() does (an offset outside [0, cellSize_m) names its index), and for an
+// empty set of offsets.
+GridMixing mixingOverOffsets(std::span<const Eigen::Vector2d> xy,
+                             std::span<const double> diameter_m,
+                             std::span<const std::uint8_t> isSmall, double drumRadius_m,
+                             double dSmallRef_m, const MixingGrid& grid,
+                             std::span<const GridOffset> offsets);
+// The same over the default set, gridOffsets(grid.cellSize_m, 4).
+GridMixing mixingOverOffsets(std::span<const Eigen::Vector2d> xy,
+                             std::span<const double> diameter_m,
+                             std::span<const std::uint8_t> isSmall, double drumRadius_m,
+                             double dSmallRef_m, const MixingGrid& grid);
 
 // The layer a camera sees through the front faceplate (z = +L/2): particles touching it,
 //   z + d/2 >= L/2 - tolerance_m.

@@ -180,5 +180,200 @@ TEST(Mixing, RejectsBadInput) {
   EXPECT_TRUE(std::isnan(r.lacey));
 }
 
+// A deterministic bed (no library distribution, whose output is implementation-defined):
+// additive-recurrence points in the lower half disc of kR, small inside r < 0.06 m, every 7th
+// particle flipped.
+Bed recurrenceBed() {
+  Bed bed;
+  const double a1 = 0.75487766624669276, a2 = 0.56984029099805327;  // the R2 sequence
+  for (int k = 0; bed.xy.size() < 20000; ++k) {
+    const double u = std::fmod(0.5 + a1 * k, 1.0), v = std::fmod(0.5 + a2 * k, 1.0);
+    const Eigen::Vector2d p((2 * u - 1) * (kR - 1e-3), -v * (kR - 1e-3));
+    if (p.norm() > kR - 1e-3) continue;
+    bool small = p.norm() < 0.06;
+    if (k % 7 == 0) small = !small;
+    bed.add(p, small ? kDSmall : kDBig, small);
+  }
+  return bed;
+}
+
+TEST(Mixing, ZeroOffsetIsTheEarlierResultBitForBit) {
+  // The numbers the grid without offsets gave before offsets existed (golden and end-to-end
+  // results depend on them), as hex floats.
+  const Bed bed = recurrenceBed();
+  const MixingGrid grid{0.004, 10.0};
+  const MixingResult r = mixingIndex(bed.xy, bed.diameter_m, bed.isSmall, kR, kDSmall, grid);
+  EXPECT_EQ(r.weightedLacey, 0x1.5c4e4fef11724p-3);
+  EXPECT_EQ(r.lacey, -0x1.416dea35c93a3p+0);
+  EXPECT_EQ(r.smallFraction, 0x1.15a41d27e0f52p-4);
+  EXPECT_EQ(r.cellsUsed, 996);
+  // The same from the set of offsets, whose first is the paper's grid.
+  const GridMixing g = mixingOverOffsets(bed.xy, bed.diameter_m, bed.isSmall, kR, kDSmall, grid);
+  ASSERT_EQ(g.results.size(), 4u);
+  EXPECT_EQ(g.results[0].weightedLacey, r.weightedLacey);
+  EXPECT_EQ(g.results[0].lacey, r.lacey);
+  EXPECT_EQ(g.results[0].cellsUsed, r.cellsUsed);
+  // Each result of the set is mixingIndex() with that offset.
+  for (std::size_t k = 0; k < g.offsets.size(); ++k) {
+    MixingGrid shifted = grid;
+    shifted.offsetX_m = g.offsets[k].x_m;
+    shifted.offsetY_m = g.offsets[k].y_m;
+    const MixingResult one =
+        mixingIndex(bed.xy, bed.diameter_m, bed.isSmall, kR, kDSmall, shifted);
+    EXPECT_EQ(g.results[k].weightedLacey, one.weightedLacey) << k;
+    EXPECT_EQ(g.results[k].cellsUsed, one.cellsUsed) << k;
+  }
+}
+
+// Cell (i, j) of the paper's grid of side h filled pure, with 16 equivalent small particles
+// spread evenly over its four quadrants: 16 small of d = 1 mm on a 4 x 4 lattice, or 4 big of
+// d = 4^(1/3) mm (4 equivalents each) one per quadrant.
+void fillPureCell(Bed& bed, double R, double h, int i, int j, bool small) {
+  if (small) {
+    for (int a = 0; a < 4; ++a)
+      for (int b = 0; b < 4; ++b)
+        bed.add({-R + (i + 0.125 + 0.25 * a) * h, -R + (j + 0.125 + 0.25 * b) * h}, 1e-3, true);
+  } else {
+    const double d = std::cbrt(4.0) * 1e-3;
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b)
+        bed.add({-R + (i + 0.25 + 0.5 * a) * h, -R + (j + 0.25 + 0.5 * b) * h}, d, false);
+  }
+}
+
+TEST(Mixing, HalfCellShiftsOfACheckerboardMatchHandComputation) {
+  // A 4 x 4 checkerboard of pure cells (paper-grid cells i, j = 2..5, small where i + j is
+  // even), 16 equivalents per cell, minOccupancy 3:
+  //   (0, 0): 16 pure cells, abar = 1/2: M = sqrt(1/4) = 1/2.
+  //   (h, 0): each shifted cell takes the right half of one column and the left half of the
+  //           next: 12 interior cells half/half (N = 16, a = 1/2), 8 edge cells pure (N = 8),
+  //           half of them small: N = 256, abar = 1/2, M^2 = (64/256)(1/4) = 1/16, M = 1/4.
+  //   (0, h): the same by symmetry, M = 1/4.
+  //   (h, h): 9 interior cells of 4 quadrants (2 small, 2 big), 12 edge cells of 2 quadrants
+  //           (one of each), all a = 1/2; 4 corner cells of one pure quadrant (N = 4), 2 small:
+  //           N = 256, M^2 = (16/256)(1/4) = 1/64, M = 1/8.
+  // Mean (1/2 + 1/4 + 1/4 + 1/8) / 4 = 9/32, spread 1/2 - 1/8 = 3/8.
+  const double R = 0.05, h = 0.01;
+  Bed bed;
+  for (int j = 2; j <= 5; ++j)
+    for (int i = 2; i <= 5; ++i) fillPureCell(bed, R, h, i, j, (i + j) % 2 == 0);
+  const MixingGrid grid{h, 3.0};
+  const std::vector<GridOffset> offsets = gridOffsets(h, 4);
+  const GridMixing g = mixingOverOffsets(bed.xy, bed.diameter_m, bed.isSmall, R, 1e-3, grid,
+                                         offsets);
+  ASSERT_EQ(g.results.size(), 4u);
+  EXPECT_EQ(g.results[0].cellsUsed, 16);
+  EXPECT_NEAR(g.results[0].weightedLacey, 0.5, 1e-12);
+  EXPECT_EQ(g.results[1].cellsUsed, 20);
+  EXPECT_NEAR(g.results[1].weightedLacey, 0.25, 1e-12);
+  EXPECT_EQ(g.results[2].cellsUsed, 20);
+  EXPECT_NEAR(g.results[2].weightedLacey, 0.25, 1e-12);
+  EXPECT_EQ(g.results[3].cellsUsed, 25);
+  EXPECT_NEAR(g.results[3].weightedLacey, 0.125, 1e-12);
+  for (const MixingResult& r : g.results) EXPECT_NEAR(r.smallFraction, 0.5, 1e-12);
+  EXPECT_NEAR(g.mean, 9.0 / 32.0, 1e-12);
+  EXPECT_NEAR(g.spread, 3.0 / 8.0, 1e-12);
+  // The default set is this one.
+  const GridMixing d = mixingOverOffsets(bed.xy, bed.diameter_m, bed.isSmall, R, 1e-3, grid);
+  EXPECT_EQ(d.mean, g.mean);
+  EXPECT_EQ(d.spread, g.spread);
+  // minOccupancy 10 drops the half and quarter cells at the edges: every shifted grid then sees
+  // only half/half cells, M = 0 (classical Lacey (1/4) / (1/4 - 1/64) = 16/15).
+  const GridMixing strict = mixingOverOffsets(bed.xy, bed.diameter_m, bed.isSmall, R, 1e-3,
+                                              {h, 10.0}, offsets);
+  EXPECT_NEAR(strict.results[0].weightedLacey, 0.5, 1e-12);
+  for (int k = 1; k < 4; ++k) {
+    EXPECT_NEAR(strict.results[k].weightedLacey, 0.0, 1e-12) << k;
+    EXPECT_NEAR(strict.results[k].lacey, 16.0 / 15.0, 1e-12) << k;
+  }
+  EXPECT_NEAR(strict.mean, 0.125, 1e-12);
+  EXPECT_NEAR(strict.spread, 0.5, 1e-12);
+}
+
+TEST(Mixing, OffsetSetsAreThePaperGridAndItsShifts) {
+  const double h = 0.004;
+  const auto one = gridOffsets(h, 1);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_EQ(one[0].x_m, 0.0);
+  EXPECT_EQ(one[0].y_m, 0.0);
+  const auto four = gridOffsets(h);
+  ASSERT_EQ(four.size(), 4u);
+  const double expect4[4][2] = {{0, 0}, {0.002, 0}, {0, 0.002}, {0.002, 0.002}};
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(four[k].x_m, expect4[k][0]) << k;
+    EXPECT_EQ(four[k].y_m, expect4[k][1]) << k;
+  }
+  const auto sixteen = gridOffsets(h, 16);
+  ASSERT_EQ(sixteen.size(), 16u);
+  for (int k = 0; k < 16; ++k) {
+    EXPECT_EQ(sixteen[k].x_m, (k % 4) * 0.001) << k;
+    EXPECT_EQ(sixteen[k].y_m, (k / 4) * 0.001) << k;
+  }
+  try {
+    gridOffsets(h, 3);
+    FAIL() << "3 offsets accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("count = 3, allowed values 1, 4, 16"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(gridOffsets(0.0, 4), std::invalid_argument);
+}
+
+TEST(Mixing, ShiftedGridCoversTheWholeDrumSquare) {
+  // Beads at the four corners of [-R, R]^2: the shifted grid has one more cell per side, and
+  // a bead at +R lands in its last cell, at -R in its first.
+  const double R = 0.05, h = 0.01;
+  Bed bed;
+  for (int k = 0; k < 12; ++k) {
+    bed.add({-R, -R}, 1e-3, true);
+    bed.add({R, R}, 1e-3, false);
+    bed.add({-R, R}, 1e-3, true);
+    bed.add({R, -R}, 1e-3, false);
+  }
+  for (const GridOffset& o : gridOffsets(h, 16)) {
+    const MixingGrid grid{h, 10.0, o.x_m, o.y_m};
+    const MixingResult r = mixingIndex(bed.xy, bed.diameter_m, bed.isSmall, R, 1e-3, grid);
+    EXPECT_EQ(r.cellsUsed, 4) << o.x_m << ", " << o.y_m;
+    EXPECT_NEAR(r.weightedLacey, 0.5, 1e-12);
+  }
+}
+
+TEST(Mixing, RejectsOffsetsOutsideTheCell) {
+  Bed bed;
+  bed.add({0.0, -0.05}, 1e-3, true);
+  auto messageOf = [&](const MixingGrid& grid) -> std::string {
+    try {
+      mixingIndex(bed.xy, bed.diameter_m, bed.isSmall, 0.1, 1e-3, grid);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(messageOf({0.01, 10.0, 0.01, 0.0}).find(
+                "mixingIndex: grid.offsetX_m = 0.01, allowed range [0, 0.01)"),
+            std::string::npos) << messageOf({0.01, 10.0, 0.01, 0.0});
+  EXPECT_NE(messageOf({0.01, 10.0, 0.0, -1e-6}).find(
+                "grid.offsetY_m = -1e-06, allowed range [0, 0.01)"),
+            std::string::npos) << messageOf({0.01, 10.0, 0.0, -1e-6});
+  EXPECT_NE(messageOf({0.01, 10.0, std::nan(""), 0.0}).find("grid.offsetX_m = nan"),
+            std::string::npos);
+  EXPECT_EQ(messageOf({0.01, 10.0, 0.00999, 0.005}), "");
+  const std::vector<GridOffset> bad = {{0.0, 0.0}, {0.002, 0.02}};
+  try {
+    mixingOverOffsets(bed.xy, bed.diameter_m, bed.isSmall, 0.1, 1e-3, {0.01, 10.0}, bad);
+    FAIL() << "an offset of two cells was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("offsets[1].y_m = 0.02, allowed range [0, 0.01)"),
+              std::string::npos) << e.what();
+  }
+  EXPECT_THROW(mixingOverOffsets(bed.xy, bed.diameter_m, bed.isSmall, 0.1, 1e-3, {0.01, 10.0},
+                                 std::vector<GridOffset>{}),
+               std::invalid_argument);
+  // The particle checks still apply once for the whole set.
+  bed.add({0.2, 0.0}, 1e-3, true);
+  EXPECT_THROW(mixingOverOffsets(bed.xy, bed.diameter_m, bed.isSmall, 0.1, 1e-3, {0.01, 10.0}),
+               std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace drumseg::analysis
