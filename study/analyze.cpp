@@ -70,6 +70,11 @@ AnalysisSettings analysisSettingsFrom(const std::map<std::string, std::string>& 
       a.fieldCellSize_m = parseNumber(key, value);
     } else if (key == "profile_band_width_m") {
       a.profileBandWidth_m = parseNumber(key, value);
+    } else if (key == "grid_offsets") {
+      if (value != "1" && value != "4" && value != "16")
+        throw std::invalid_argument("analysis setting 'grid_offsets' = '" + value +
+                                    "': allowed values 1, 4, 16");
+      a.gridOffsets = std::stoi(value);
     } else {
       throw std::invalid_argument("unknown analysis setting '" + key + "'");
     }
@@ -169,6 +174,13 @@ RunAnalysis analyzeRun(const fs::path& runH5, const AnalysisSettings& settings,
   std::vector<double> radialSum;
   std::vector<int> radialCount;
   int radialFrames = 0;
+  // The grid offsets (mixing.h); offsets[0] is the paper's grid, so its result is the index the
+  // paper's columns report. Per offset, M per frame (for the spread of the steady-state means).
+  const std::vector<an::GridOffset> gridOffsets =
+      an::gridOffsets(settings.grid.cellSize_m, settings.gridOffsets);
+  out.gridOffsets = static_cast<int>(gridOffsets.size());
+  std::vector<std::vector<double>> bulkByOffset(gridOffsets.size()),
+      surfaceByOffset(gridOffsets.size());
 
   log << "analyze: " << runH5.string() << ": " << frames << " frames, " << n
       << " particles, steady state from revolution " << fmt(out.revolutions[out.steadyFirstFrame])
@@ -192,9 +204,20 @@ RunAnalysis analyzeRun(const fs::path& runH5, const AnalysisSettings& settings,
         smallSurf.push_back(isSmall[p]);
       }
     }
-    const an::MixingResult bulk = an::mixingIndex(xy, diameter, isSmall, R, dRef, settings.grid);
-    const an::MixingResult surf =
-        an::mixingIndex(xySurf, dSurf, smallSurf, R, dRef, settings.grid);
+    const an::GridMixing bulkGrid =
+        an::mixingOverOffsets(xy, diameter, isSmall, R, dRef, settings.grid, gridOffsets);
+    const an::GridMixing surfGrid =
+        an::mixingOverOffsets(xySurf, dSurf, smallSurf, R, dRef, settings.grid, gridOffsets);
+    const an::MixingResult& bulk = bulkGrid.results[0];  // the paper's grid, as mixingIndex()
+    const an::MixingResult& surf = surfGrid.results[0];
+    out.weightedBulkGridMean.push_back(bulkGrid.mean);
+    out.weightedBulkGridSpread.push_back(bulkGrid.spread);
+    out.weightedSurfaceGridMean.push_back(surfGrid.mean);
+    out.weightedSurfaceGridSpread.push_back(surfGrid.spread);
+    for (std::size_t k = 0; k < gridOffsets.size(); ++k) {
+      bulkByOffset[k].push_back(bulkGrid.results[k].weightedLacey);
+      surfaceByOffset[k].push_back(surfGrid.results[k].weightedLacey);
+    }
     out.weightedBulk.push_back(bulk.weightedLacey);
     out.laceyBulk.push_back(bulk.lacey);
     out.weightedSurface.push_back(surf.weightedLacey);
@@ -263,6 +286,22 @@ RunAnalysis analyzeRun(const fs::path& runH5, const AnalysisSettings& settings,
   s.reposeSpread_deg = repose.stddev;
   s.weightedLaceyBulk = tailMean(out.weightedBulk, out.steadyFirstFrame);
   s.weightedLaceySurface = tailMean(out.weightedSurface, out.steadyFirstFrame);
+  // Over the grid offsets: the mean is the steady-state mean of the per-frame offset mean; the
+  // spread is max - min over the offsets of each offset's own steady-state mean (how far the
+  // reported M moves with the grid's placement, not the frame-to-frame scatter).
+  s.weightedLaceyBulkGridMean = tailMean(out.weightedBulkGridMean, out.steadyFirstFrame);
+  s.weightedLaceySurfaceGridMean = tailMean(out.weightedSurfaceGridMean, out.steadyFirstFrame);
+  auto spreadOfMeans = [&](const std::vector<std::vector<double>>& byOffset) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const auto& series : byOffset) {
+      const double m = tailMean(series, out.steadyFirstFrame);
+      lo = std::min(lo, m);
+      hi = std::max(hi, m);
+    }
+    return hi >= lo ? hi - lo : kNaN;
+  };
+  s.weightedLaceyBulkGridSpread = spreadOfMeans(bulkByOffset);
+  s.weightedLaceySurfaceGridSpread = spreadOfMeans(surfaceByOffset);
   s.laceyBulk = tailMean(out.laceyBulk, out.steadyFirstFrame);
   s.laceySurface = tailMean(out.laceySurface, out.steadyFirstFrame);
   s.petals = out.petals.petals;
@@ -270,6 +309,8 @@ RunAnalysis analyzeRun(const fs::path& runH5, const AnalysisSettings& settings,
   s.activeLayerThickness_m = out.profile.activeLayerThickness_m;
   s.steadyStateTime_s = kNaN;
   s.steadyStateRevolutions = kNaN;
+  s.runRevolutions = out.revolutions.back();
+  s.runTime_s = out.time_s.back();
   if (frames >= 2) {
     const an::SteadyState st = an::steadyState(out.revolutions, out.weightedBulk);
     if (st.reached) {
@@ -306,6 +347,7 @@ RunAnalysis analyzeRun(const fs::path& runH5, const AnalysisSettings& settings,
     h5::setAttribute(root, "bed_fill_fraction", out.fillFraction);
     h5::setAttribute(root, "bed_packing_fraction", out.packingFraction);
     h5::setAttribute(root, "steady_first_frame", static_cast<std::int64_t>(out.steadyFirstFrame));
+    h5::setAttribute(root, "grid_offsets", static_cast<std::int64_t>(out.gridOffsets));
 
     h5::Handle lacey = h5::createGroup(root, "lacey");
     h5::writeDoubles(lacey.id(), "revolutions", out.revolutions);
@@ -314,6 +356,10 @@ RunAnalysis analyzeRun(const fs::path& runH5, const AnalysisSettings& settings,
     h5::writeDoubles(lacey.id(), "weighted_surface", out.weightedSurface);
     h5::writeDoubles(lacey.id(), "lacey_bulk", out.laceyBulk);
     h5::writeDoubles(lacey.id(), "lacey_surface", out.laceySurface);
+    h5::writeDoubles(lacey.id(), "weighted_bulk_grid_mean", out.weightedBulkGridMean);
+    h5::writeDoubles(lacey.id(), "weighted_bulk_grid_spread", out.weightedBulkGridSpread);
+    h5::writeDoubles(lacey.id(), "weighted_surface_grid_mean", out.weightedSurfaceGridMean);
+    h5::writeDoubles(lacey.id(), "weighted_surface_grid_spread", out.weightedSurfaceGridSpread);
     h5::writeDoubles(lacey.id(), "repose_angle_deg", out.reposeAngle_deg);
     h5::writeDoubles(lacey.id(), "core_segregation", out.coreSegregation);
     std::vector<std::int64_t> surfN(out.surfaceParticles.begin(), out.surfaceParticles.end());
@@ -373,11 +419,18 @@ RunAnalysis analyzeRun(const fs::path& runH5, const AnalysisSettings& settings,
     h5::setAttribute(sum.id(), "repose_spread_deg", s.reposeSpread_deg);
     h5::setAttribute(sum.id(), "weighted_lacey_bulk", s.weightedLaceyBulk);
     h5::setAttribute(sum.id(), "weighted_lacey_surface", s.weightedLaceySurface);
+    h5::setAttribute(sum.id(), "weighted_lacey_bulk_grid_mean", s.weightedLaceyBulkGridMean);
+    h5::setAttribute(sum.id(), "weighted_lacey_bulk_grid_spread", s.weightedLaceyBulkGridSpread);
+    h5::setAttribute(sum.id(), "weighted_lacey_surface_grid_mean", s.weightedLaceySurfaceGridMean);
+    h5::setAttribute(sum.id(), "weighted_lacey_surface_grid_spread",
+                     s.weightedLaceySurfaceGridSpread);
     h5::setAttribute(sum.id(), "lacey_bulk", s.laceyBulk);
     h5::setAttribute(sum.id(), "lacey_surface", s.laceySurface);
     h5::setAttribute(sum.id(), "active_layer_thickness_m", s.activeLayerThickness_m);
     h5::setAttribute(sum.id(), "steady_state_time_s", s.steadyStateTime_s);
     h5::setAttribute(sum.id(), "steady_state_revolutions", s.steadyStateRevolutions);
+    h5::setAttribute(sum.id(), "run_revolutions", s.runRevolutions);
+    h5::setAttribute(sum.id(), "run_time_s", s.runTime_s);
     h5::setAttribute(sum.id(), "analysis_seconds", out.seconds);
   }
   fs::rename(h5Tmp, h5Path);
@@ -386,13 +439,17 @@ RunAnalysis analyzeRun(const fs::path& runH5, const AnalysisSettings& settings,
   {
     std::ostringstream c;
     c << "revolutions,time_s,weighted_lacey_bulk,weighted_lacey_surface,lacey_bulk,"
-         "lacey_surface,surface_particles,repose_angle_deg,core_segregation\n";
+         "lacey_surface,surface_particles,repose_angle_deg,core_segregation,"
+         "weighted_bulk_grid_mean,weighted_bulk_grid_spread,weighted_surface_grid_mean,"
+         "weighted_surface_grid_spread\n";
     for (std::size_t i = 0; i < frames; ++i)
       c << fmt(out.revolutions[i]) << ',' << fmt(out.time_s[i]) << ','
         << fmt(out.weightedBulk[i]) << ',' << fmt(out.weightedSurface[i]) << ','
         << fmt(out.laceyBulk[i]) << ',' << fmt(out.laceySurface[i]) << ','
         << out.surfaceParticles[i] << ',' << fmt(out.reposeAngle_deg[i]) << ','
-        << fmt(out.coreSegregation[i]) << '\n';
+        << fmt(out.coreSegregation[i]) << ',' << fmt(out.weightedBulkGridMean[i]) << ','
+        << fmt(out.weightedBulkGridSpread[i]) << ',' << fmt(out.weightedSurfaceGridMean[i])
+        << ',' << fmt(out.weightedSurfaceGridSpread[i]) << '\n';
     writeTextAtomic(outDir / "lacey.csv", c.str());
   }
   {
@@ -434,6 +491,10 @@ RunAnalysis analyzeRun(const fs::path& runH5, const AnalysisSettings& settings,
       c << fmt(out.petals.angle_rad[b]) << ',' << fmt(out.petals.bigFraction[b]) << '\n';
     writeTextAtomic(outDir / "fields" / "petals.csv", c.str());
   }
+  log << "analyze: M over " << out.gridOffsets << " grid offsets: bulk "
+      << fmt(s.weightedLaceyBulkGridMean) << " (spread " << fmt(s.weightedLaceyBulkGridSpread)
+      << "), surface " << fmt(s.weightedLaceySurfaceGridMean) << " (spread "
+      << fmt(s.weightedLaceySurfaceGridSpread) << ")\n";
   log << "analyze: M bulk " << fmt(s.weightedLaceyBulk) << ", surface "
       << fmt(s.weightedLaceySurface) << ", repose " << fmt(s.reposeAngle_deg) << " deg, core "
       << fmt(s.radialSegregation) << ", petals " << s.petals << ", " << s.regime << " (Fr "
@@ -459,6 +520,9 @@ RunAnalysis readRunAnalysis(const fs::path& analysisH5) {
   out.packingFraction = optional("bed_packing_fraction");
   out.steadyFirstFrame =
       static_cast<std::size_t>(h5::readInt64Attribute(root, "steady_first_frame"));
+  out.gridOffsets = h5::hasAttribute(root, "grid_offsets")  // 0: written before grid offsets
+                        ? static_cast<int>(h5::readInt64Attribute(root, "grid_offsets"))
+                        : 0;
   {
     h5::Handle g = h5::openGroup(root, "lacey");
     out.revolutions = h5::readDoubles(g.id(), "revolutions");
@@ -467,6 +531,12 @@ RunAnalysis readRunAnalysis(const fs::path& analysisH5) {
     out.weightedSurface = h5::readDoubles(g.id(), "weighted_surface");
     out.laceyBulk = h5::readDoubles(g.id(), "lacey_bulk");
     out.laceySurface = h5::readDoubles(g.id(), "lacey_surface");
+    if (h5::exists(g.id(), "weighted_bulk_grid_mean")) {  // written since the grid offsets
+      out.weightedBulkGridMean = h5::readDoubles(g.id(), "weighted_bulk_grid_mean");
+      out.weightedBulkGridSpread = h5::readDoubles(g.id(), "weighted_bulk_grid_spread");
+      out.weightedSurfaceGridMean = h5::readDoubles(g.id(), "weighted_surface_grid_mean");
+      out.weightedSurfaceGridSpread = h5::readDoubles(g.id(), "weighted_surface_grid_spread");
+    }
     out.reposeAngle_deg = h5::readDoubles(g.id(), "repose_angle_deg");
     out.coreSegregation = h5::readDoubles(g.id(), "core_segregation");
     for (auto v : h5::readInt64s(g.id(), "surface_particles"))
@@ -531,6 +601,14 @@ RunAnalysis readRunAnalysis(const fs::path& analysisH5) {
     s.reposeSpread_deg = h5::readDoubleAttribute(g.id(), "repose_spread_deg");
     s.weightedLaceyBulk = h5::readDoubleAttribute(g.id(), "weighted_lacey_bulk");
     s.weightedLaceySurface = h5::readDoubleAttribute(g.id(), "weighted_lacey_surface");
+    // Over the grid offsets; NaN in files written before them.
+    auto optionalGrid = [&](const char* name) {
+      return h5::hasAttribute(g.id(), name) ? h5::readDoubleAttribute(g.id(), name) : kNaN;
+    };
+    s.weightedLaceyBulkGridMean = optionalGrid("weighted_lacey_bulk_grid_mean");
+    s.weightedLaceyBulkGridSpread = optionalGrid("weighted_lacey_bulk_grid_spread");
+    s.weightedLaceySurfaceGridMean = optionalGrid("weighted_lacey_surface_grid_mean");
+    s.weightedLaceySurfaceGridSpread = optionalGrid("weighted_lacey_surface_grid_spread");
     s.laceyBulk = h5::readDoubleAttribute(g.id(), "lacey_bulk");
     s.laceySurface = h5::readDoubleAttribute(g.id(), "lacey_surface");
     s.petals = out.petals.petals;
@@ -538,6 +616,12 @@ RunAnalysis readRunAnalysis(const fs::path& analysisH5) {
     s.activeLayerThickness_m = h5::readDoubleAttribute(g.id(), "active_layer_thickness_m");
     s.steadyStateTime_s = h5::readDoubleAttribute(g.id(), "steady_state_time_s");
     s.steadyStateRevolutions = h5::readDoubleAttribute(g.id(), "steady_state_revolutions");
+    // The run's length; older files lack it: their last frame says the same.
+    s.runRevolutions = h5::hasAttribute(g.id(), "run_revolutions")
+                           ? h5::readDoubleAttribute(g.id(), "run_revolutions")
+                           : (out.revolutions.empty() ? kNaN : out.revolutions.back());
+    s.runTime_s = h5::hasAttribute(g.id(), "run_time_s") ? h5::readDoubleAttribute(g.id(), "run_time_s")
+                                                         : (out.time_s.empty() ? kNaN : out.time_s.back());
     out.seconds = h5::readDoubleAttribute(g.id(), "analysis_seconds");
   }
   return out;
@@ -559,12 +643,14 @@ int analyzeCommand(const std::vector<std::string>& argsIn) {
     else if (a == "--min-occupancy") overrides["min_occupancy"] = value();
     else if (a == "--steady-revolutions") overrides["steady_state_revolutions"] = value();
     else if (a == "--surface-tolerance-m") overrides["surface_tolerance_m"] = value();
+    else if (a == "--grid-offsets") overrides["grid_offsets"] = value();
     else if (!a.empty() && a[0] == '-') throw std::invalid_argument("unknown option " + a);
     else inputs.push_back(a);
   }
   if (inputs.size() != 1) {
     std::cerr << "usage: drumseg analyze RUN.h5 [--out DIR] [--cell-size-m X] "
-                 "[--min-occupancy N] [--steady-revolutions N] [--surface-tolerance-m X]\n";
+                 "[--min-occupancy N] [--steady-revolutions N] [--surface-tolerance-m X] "
+                 "[--grid-offsets 1|4|16]\n";
     return 2;
   }
   const fs::path run = inputs[0];

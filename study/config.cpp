@@ -79,7 +79,7 @@ struct KeyDef {
 };
 
 std::string rangeText(const KeyDef& d) {
-  if (d.type == Type::Text) {
+  if (d.type == Type::Text || !d.choices.empty()) {  // an Integer with choices: its allowed values
     std::string s = "one of ";
     for (std::size_t i = 0; i < d.choices.size(); ++i) s += (i ? ", " : "") + d.choices[i];
     return s;
@@ -225,6 +225,10 @@ const std::vector<KeyDef>& schema() {
                             "tolerance (touching_front) or slab depth (front_slab) of the surface layer"));
     k.push_back(analysisKey("steady_state_revolutions", Type::Number, 0, true, 1e4, false, {}, "3",
                             "the last this many revolutions are averaged as the steady state"));
+    k.push_back(analysisKey("grid_offsets", Type::Integer, 1, false, 16, false, {"1", "4", "16"}, "4",
+                            "placements of the mixing-index grid averaged (study/analysis/mixing.h): "
+                            "1 = the paper's grid only, 4 = it and the three half-cell shifts, "
+                            "16 = quarter-cell shifts 4 x 4; the spread over them is reported"));
     return k;
   }();
   return keys;
@@ -365,6 +369,11 @@ bool parseValue(const KeyDef& d, const YAML::Node& n, const Location& loc, Parse
       if (d.type == Type::Integer) {
         long long v = std::strtoll(b, &end, 10);
         ok = ok && end != b && *end == '\0' && errno == 0;
+        if (ok && !d.choices.empty() &&
+            std::find(d.choices.begin(), d.choices.end(), std::to_string(v)) == d.choices.end()) {
+          pr.add(head + "allowed values: " + rangeText(d));
+          return false;
+        }
         if (ok && (v < d.lo || v > d.hi)) {
           pr.add(head + "allowed range " + rangeText(d));
           return false;
@@ -380,7 +389,7 @@ bool parseValue(const KeyDef& d, const YAML::Node& n, const Location& loc, Parse
       }
       if (!ok) {
         pr.add(head + "expected " + (d.type == Type::Integer ? "an integer" : "an unsigned integer") +
-               ", allowed range " + rangeText(d));
+               (d.choices.empty() ? ", allowed range " : ", allowed values: ") + rangeText(d));
         return false;
       }
       return true;

@@ -2,6 +2,7 @@
 // instead of reporting M = 0 and a NaN core index.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <sstream>
 
 #include "study/analyze.h"
@@ -66,6 +67,58 @@ TEST(Analyze, BedOfOneKindIsRefused) {
   const std::string run = writeRun(d, {0, 0, 0, 0});
   EXPECT_EQ(analyzeError(run, d),
             run + ": /particles/all/species holds 4 big (0) and 0 small (1) beads; the mixing indices need both kinds");
+}
+
+TEST(Analyze, GridOffsetSeriesAreWrittenAndReadBack) {
+  ScratchDir d("analyze_grid_offsets");
+  const std::string run = writeRun(d, {0, 0, 1, 1});
+  // Cells of 8 mm, every bead counted: the two small beads share a cell on the paper's grid
+  // (x = -2 and 2 mm straddle no boundary of the 8 mm cells from -20 mm) ...
+  AnalysisSettings settings;
+  settings.grid.cellSize_m = 0.008;
+  settings.grid.minOccupancy = 0.5;
+  std::ostringstream log;
+  const RunAnalysis a = analyzeRun(run, settings, d.path() / "a4", log);
+  ASSERT_EQ(a.gridOffsets, 4);
+  ASSERT_EQ(a.weightedBulkGridMean.size(), a.weightedBulk.size());
+  ASSERT_EQ(a.weightedBulkGridSpread.size(), a.weightedBulk.size());
+  ASSERT_EQ(a.weightedSurfaceGridMean.size(), a.weightedSurface.size());
+  for (std::size_t i = 0; i < a.weightedBulk.size(); ++i) {
+    EXPECT_GE(a.weightedBulkGridSpread[i], 0.0);
+    EXPECT_GE(a.weightedSurfaceGridSpread[i], 0.0);
+  }
+  EXPECT_TRUE(std::isfinite(a.summary.weightedLaceyBulkGridMean));
+  EXPECT_GE(a.summary.weightedLaceyBulkGridSpread, 0.0);
+  const RunAnalysis back = readRunAnalysis(d.path() / "a4" / "analysis.h5");
+  EXPECT_EQ(back.gridOffsets, 4);
+  EXPECT_EQ(back.weightedBulkGridMean, a.weightedBulkGridMean);
+  EXPECT_EQ(back.weightedBulkGridSpread, a.weightedBulkGridSpread);
+  EXPECT_EQ(back.weightedSurfaceGridMean, a.weightedSurfaceGridMean);
+  EXPECT_EQ(back.weightedSurfaceGridSpread, a.weightedSurfaceGridSpread);
+  EXPECT_EQ(back.summary.weightedLaceyBulkGridMean, a.summary.weightedLaceyBulkGridMean);
+  EXPECT_EQ(back.summary.weightedLaceyBulkGridSpread, a.summary.weightedLaceyBulkGridSpread);
+  EXPECT_EQ(back.summary.weightedLaceySurfaceGridMean, a.summary.weightedLaceySurfaceGridMean);
+  EXPECT_EQ(back.summary.weightedLaceySurfaceGridSpread,
+            a.summary.weightedLaceySurfaceGridSpread);
+  // One offset: the paper's grid, so the mean is the paper's M and the spread 0; the paper's
+  // columns do not depend on the setting.
+  settings.gridOffsets = 1;
+  const RunAnalysis one = analyzeRun(run, settings, d.path() / "a1", log);
+  EXPECT_EQ(one.weightedBulk, a.weightedBulk);
+  EXPECT_EQ(one.weightedSurface, a.weightedSurface);
+  EXPECT_EQ(one.weightedBulkGridMean, one.weightedBulk);
+  EXPECT_EQ(one.summary.weightedLaceyBulkGridMean, one.summary.weightedLaceyBulk);
+  EXPECT_EQ(one.summary.weightedLaceyBulkGridSpread, 0.0);
+  EXPECT_EQ(one.summary.weightedLaceySurfaceGridSpread, 0.0);
+  // The setting from analysis.yaml: 1, 4 or 16.
+  EXPECT_EQ(analysisSettingsFrom({{"grid_offsets", "16"}}).gridOffsets, 16);
+  EXPECT_EQ(analysisSettingsFrom({}).gridOffsets, 4);
+  try {
+    analysisSettingsFrom({{"grid_offsets", "3"}});
+    FAIL() << "3 grid offsets accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "analysis setting 'grid_offsets' = '3': allowed values 1, 4, 16");
+  }
 }
 
 }  // namespace

@@ -287,6 +287,43 @@ TEST(StudyConfig, SeedRangeIsTheRangeThatIsAccepted) {
   }
 }
 
+TEST(StudyConfig, GridOffsetsAreOneFourOrSixteen) {
+  ScratchDir d("grid_offsets");
+  const std::string f = d.file("s.yaml");
+  // Default: the paper's grid and its three half-cell shifts.
+  writeText(f, kStudy);
+  EXPECT_EQ(loadStudy(f).runs[0].analysisText("grid_offsets"), "4");
+  writeText(f, edited("  cell_size_m: 0.004\n", "  cell_size_m: 0.004\n  grid_offsets: 16\n"));
+  const StudySpec st = loadStudy(f);
+  EXPECT_EQ(st.runs[0].analysisText("grid_offsets"), "16");
+  // An analysis setting: in analysis.yaml, not in the run id.
+  EXPECT_NE(canonicalAnalysisText(st.runs[0]).find("  grid_offsets: 16\n"), std::string::npos)
+      << canonicalAnalysisText(st.runs[0]);
+  writeText(d.file("plain.yaml"), kStudy);
+  EXPECT_EQ(loadStudy(d.file("plain.yaml")).runs[0].id, st.runs[0].id);
+  writeText(d.file("runs/x/analysis.yaml"), canonicalAnalysisText(st.runs[0]));
+  EXPECT_EQ(loadAnalysisSettings(d.file("runs/x/params.yaml")).at("grid_offsets"), "16");
+  // Anything else names the file, the line, the key and the allowed values.
+  writeText(f, edited("  cell_size_m: 0.004\n", "  cell_size_m: 0.004\n  grid_offsets: 3\n"));
+  EXPECT_NE(errorOf(f).find(f + ":13: key 'analysis.grid_offsets' = 3: allowed values: one of 1, 4, 16"),
+            std::string::npos) << errorOf(f);
+  writeText(f, edited("  cell_size_m: 0.004\n", "  cell_size_m: 0.004\n  grid_offsets: 64\n"));
+  EXPECT_NE(errorOf(f).find(f + ":13: key 'analysis.grid_offsets' = 64: allowed values: one of 1, 4, 16"),
+            std::string::npos) << errorOf(f);
+  writeText(f, edited("  cell_size_m: 0.004\n", "  cell_size_m: 0.004\n  grid_offsets: 4.5\n"));
+  EXPECT_NE(errorOf(f).find(f + ":13: key 'analysis.grid_offsets' = 4.5: expected an integer, allowed values: one of 1, 4, 16"),
+            std::string::npos) << errorOf(f);
+  bool listed = false;
+  for (const auto& k : knownKeys())
+    if (k.key == "analysis.grid_offsets") {
+      listed = true;
+      EXPECT_EQ(k.type, "integer");
+      EXPECT_EQ(k.range, "one of 1, 4, 16");
+      EXPECT_EQ(k.fallback, "4");
+    }
+  EXPECT_TRUE(listed);
+}
+
 TEST(StudyConfig, MixingCellsAreCheckedAgainstTheDrum) {
   ScratchDir d("cells");
   const std::string f = d.file("s.yaml");
