@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "study/analysis/regime.h"
+#include "study/analysis/regime_measure.h"
 #include "study/analysis/series.h"
 #include "study/config.h"
 #include "study/h5.h"
@@ -261,11 +262,20 @@ RunAnalysis analyzeRun(const fs::path& runH5, const AnalysisSettings& settings,
   profileParams.bandWidth_m = std::min(settings.profileBandWidth_m, R);
   profileParams.binWidth_m = std::max(0.002, R / 50.0);
   an::ProfileAccumulator profile(R, profileParams);
+  // Flow regime measured from the same frames (regime_measure.h): drum at meta.rpm,
+  // counter-clockwise seen from +z (omega > 0), as the engine turns it.
+  const double omega_radps = meta.rpm * 2.0 * M_PI / 60.0;
+  an::RegimeMeasureParams regimeParams;
+  regimeParams.repose = reposeParams;
+  if (std::isfinite(meta.gravity_mps2) && meta.gravity_mps2 > 0)
+    regimeParams.gravity_mps2 = meta.gravity_mps2;
   if (reader.hasVelocity()) {
     for (std::size_t i = out.steadyFirstFrame; i < frames; ++i) {
       reader.readFrame(i, state);
       field.addFrame(state.position, state.velocity);
       profile.addFrame(state.position, state.velocity);
+      out.regimeFrames.push_back(an::measureRegimeFrame(state.position, state.velocity, diameter,
+                                                        R, omega_radps, regimeParams));
     }
   }
   out.field = field.result();
@@ -281,7 +291,19 @@ RunAnalysis analyzeRun(const fs::path& runH5, const AnalysisSettings& settings,
   const double g = std::isfinite(meta.gravity_mps2) && meta.gravity_mps2 > 0 ? meta.gravity_mps2
                                                                              : 9.81;
   s.froude = an::froudeNumber(R, meta.rpm, g);
-  s.regime = an::regimeName(an::flowRegime(s.froude));
+  if (reader.hasVelocity()) {
+    out.regime = an::classifyRegime(out.regimeFrames, omega_radps);
+  } else {
+    out.regime.regime = "unknown";  // no velocities: neither flow nor rest can be seen
+    out.regime.airborne = out.regime.carried = out.regime.restFraction = kNaN;
+    out.regime.flowing = kNaN;
+    out.regime.bend_deg = out.regime.bendNoise_deg = kNaN;
+  }
+  s.regime = out.regime.regime;
+  s.airborneFraction = out.regime.airborne;
+  s.restFraction = out.regime.restFraction;
+  s.surfaceBend_deg = out.regime.bend_deg;
+  s.carriedFraction = out.regime.carried;
   s.reposeAngle_deg = repose.mean;
   s.reposeSpread_deg = repose.stddev;
   s.weightedLaceyBulk = tailMean(out.weightedBulk, out.steadyFirstFrame);
@@ -411,10 +433,39 @@ RunAnalysis analyzeRun(const fs::path& runH5, const AnalysisSettings& settings,
     h5::writeDoubles(pet.id(), "angle_rad", out.petals.angle_rad);
     h5::writeDoubles(pet.id(), "big_fraction", out.petals.bigFraction);
 
+    h5::Handle reg = h5::createGroup(root, "regime");
+    {
+      std::vector<double> airborne, flowing, bend, carried, lower, middle, upper;
+      for (const an::RegimeFrame& f : out.regimeFrames) {
+        airborne.push_back(f.airborne);
+        flowing.push_back(f.flowing);
+        bend.push_back(f.bend_deg);
+        carried.push_back(f.carried);
+        lower.push_back(f.thirdAngle_deg[0]);
+        middle.push_back(f.thirdAngle_deg[1]);
+        upper.push_back(f.thirdAngle_deg[2]);
+      }
+      h5::setAttribute(reg.id(), "first_frame", static_cast<std::int64_t>(out.steadyFirstFrame));
+      h5::setAttribute(reg.id(), "regime", out.regime.regime);
+      h5::setAttribute(reg.id(), "bend_noise_deg", out.regime.bendNoise_deg);
+      h5::setAttribute(reg.id(), "flowing_fraction", out.regime.flowing);
+      h5::writeDoubles(reg.id(), "airborne", airborne);
+      h5::writeDoubles(reg.id(), "flowing", flowing);
+      h5::writeDoubles(reg.id(), "bend_deg", bend);
+      h5::writeDoubles(reg.id(), "carried", carried);
+      h5::writeDoubles(reg.id(), "lower_third_angle_deg", lower);
+      h5::writeDoubles(reg.id(), "middle_third_angle_deg", middle);
+      h5::writeDoubles(reg.id(), "upper_third_angle_deg", upper);
+    }
+
     h5::Handle sum = h5::createGroup(root, "summary");
     h5::setAttribute(sum.id(), "run", s.run);
     h5::setAttribute(sum.id(), "regime", s.regime);
     h5::setAttribute(sum.id(), "froude", s.froude);
+    h5::setAttribute(sum.id(), "airborne_fraction", s.airborneFraction);
+    h5::setAttribute(sum.id(), "rest_fraction", s.restFraction);
+    h5::setAttribute(sum.id(), "surface_bend_deg", s.surfaceBend_deg);
+    h5::setAttribute(sum.id(), "carried_fraction", s.carriedFraction);
     h5::setAttribute(sum.id(), "repose_angle_deg", s.reposeAngle_deg);
     h5::setAttribute(sum.id(), "repose_spread_deg", s.reposeSpread_deg);
     h5::setAttribute(sum.id(), "weighted_lacey_bulk", s.weightedLaceyBulk);
@@ -497,7 +548,9 @@ RunAnalysis analyzeRun(const fs::path& runH5, const AnalysisSettings& settings,
       << fmt(s.weightedLaceySurfaceGridSpread) << ")\n";
   log << "analyze: M bulk " << fmt(s.weightedLaceyBulk) << ", surface "
       << fmt(s.weightedLaceySurface) << ", repose " << fmt(s.reposeAngle_deg) << " deg, core "
-      << fmt(s.radialSegregation) << ", petals " << s.petals << ", " << s.regime << " (Fr "
+      << fmt(s.radialSegregation) << ", petals " << s.petals << ", " << s.regime << " (airborne "
+      << fmt(s.airborneFraction) << ", rest " << fmt(s.restFraction) << ", bend "
+      << fmt(s.surfaceBend_deg) << " deg, carried " << fmt(s.carriedFraction) << "; Fr "
       << fmt(s.froude) << "), " << std::fixed << std::setprecision(2) << out.seconds << " s\n";
   return out;
 }
@@ -589,6 +642,30 @@ RunAnalysis readRunAnalysis(const fs::path& analysisH5) {
     out.petals.angle_rad = h5::readDoubles(g.id(), "angle_rad");
     out.petals.bigFraction = h5::readDoubles(g.id(), "big_fraction");
   }
+  if (h5::exists(root, "regime")) {  // written since the regime is measured
+    h5::Handle g = h5::openGroup(root, "regime");
+    const std::vector<double> airborne = h5::readDoubles(g.id(), "airborne"),
+                              flowing = h5::readDoubles(g.id(), "flowing"),
+                              bend = h5::readDoubles(g.id(), "bend_deg"),
+                              carried = h5::readDoubles(g.id(), "carried"),
+                              lower = h5::readDoubles(g.id(), "lower_third_angle_deg"),
+                              middle = h5::readDoubles(g.id(), "middle_third_angle_deg"),
+                              upper = h5::readDoubles(g.id(), "upper_third_angle_deg");
+    for (std::size_t i = 0; i < airborne.size(); ++i) {
+      an::RegimeFrame f;
+      f.airborne = airborne[i];
+      f.flowing = i < flowing.size() ? flowing[i] : kNaN;
+      f.bend_deg = i < bend.size() ? bend[i] : kNaN;
+      f.carried = i < carried.size() ? carried[i] : kNaN;
+      f.thirdAngle_deg = {i < lower.size() ? lower[i] : kNaN, i < middle.size() ? middle[i] : kNaN,
+                          i < upper.size() ? upper[i] : kNaN};
+      f.thirdAngleSE_deg = {kNaN, kNaN, kNaN};  // not stored
+      out.regimeFrames.push_back(f);
+    }
+    out.regime.regime = h5::readStringAttribute(g.id(), "regime");
+    out.regime.bendNoise_deg = h5::readDoubleAttribute(g.id(), "bend_noise_deg");
+    out.regime.flowing = h5::readDoubleAttribute(g.id(), "flowing_fraction");
+  }
   {
     h5::Handle g = h5::openGroup(root, "summary");
     auto& s = out.summary;
@@ -597,6 +674,20 @@ RunAnalysis readRunAnalysis(const fs::path& analysisH5) {
     s.rpm = out.paperRpm;
     s.volumeRatio = out.volumeRatio;
     s.froude = h5::readDoubleAttribute(g.id(), "froude");
+    // The measured regime's numbers, written since the regime is measured; older files lack them.
+    auto optionalIn = [&](const char* name) {
+      return h5::hasAttribute(g.id(), name) ? h5::readDoubleAttribute(g.id(), name) : kNaN;
+    };
+    s.airborneFraction = optionalIn("airborne_fraction");
+    s.restFraction = optionalIn("rest_fraction");
+    s.surfaceBend_deg = optionalIn("surface_bend_deg");
+    s.carriedFraction = optionalIn("carried_fraction");
+    out.regime.airborne = s.airborneFraction;
+    out.regime.restFraction = s.restFraction;
+    out.regime.bend_deg = s.surfaceBend_deg;
+    out.regime.carried = s.carriedFraction;
+    if (out.regime.regime.empty()) out.regime.regime = s.regime;
+    out.regime.frames = static_cast<int>(out.regimeFrames.size());
     s.reposeAngle_deg = h5::readDoubleAttribute(g.id(), "repose_angle_deg");
     s.reposeSpread_deg = h5::readDoubleAttribute(g.id(), "repose_spread_deg");
     s.weightedLaceyBulk = h5::readDoubleAttribute(g.id(), "weighted_lacey_bulk");

@@ -6,7 +6,11 @@
 //                  spread (max - min) of M over the grid offsets, attribute grid_offsets of /),
 //                  fields/ (steady-state velocity and granular temperature on a grid),
 //                  profile/ (velocity along the line through the centre normal to the surface),
-//                  radial/, petals/, and summary attributes; settings as attributes of /
+//                  radial/, petals/, regime/ (per steady-state frame from attribute
+//                  first_frame: airborne, flowing, carried shares, surface bend and the angles of
+//                  the surface's lower, middle and upper third, regime_measure.h), and summary
+//                  attributes (the measured regime with airborne_fraction, rest_fraction,
+//                  surface_bend_deg, carried_fraction among them); settings as attributes of /
 //   lacey.csv      revolutions, time and each index per frame (the grid-offset mean and spread
 //                  as the last four columns, named as the datasets)
 //   fields/velocity_temperature.csv, fields/profile.csv, fields/radial.csv, fields/petals.csv
@@ -23,6 +27,7 @@
 #include "study/analysis/mixing.h"
 #include "study/analysis/petals.h"
 #include "study/analysis/radial.h"
+#include "study/analysis/regime_measure.h"
 #include "study/analysis/report.h"
 #include "study/analysis/repose.h"
 
@@ -60,6 +65,9 @@ struct RunAnalysis {
   analysis::VelocityProfile profile;
   analysis::RadialSegregation radial;     // averaged over the steady-state frames
   analysis::PetalResult petals;
+  analysis::RegimeResult regime;          // measured over the steady-state frames
+  std::vector<analysis::RegimeFrame> regimeFrames;  // one per steady-state frame (velocities
+                                                    // needed; empty without)
   std::size_t particles = 0;
   double fillFraction = 0, packingFraction = 0;  // achieved by the settled bed (NaN: unknown)
   double seconds = 0;                     // wall time of the analysis

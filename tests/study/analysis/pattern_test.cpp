@@ -117,26 +117,15 @@ TEST(Petals, FramesOfAHalfFilledDrumPooledInTheDrumFrame) {
   EXPECT_EQ(half.dominantMode, 0);
 }
 
-TEST(Regime, FroudeAndThePapersClassification) {
+TEST(Regime, FroudeNumber) {
   // Fr = R omega^2 / g, R = 0.1 m: 2 rpm -> 0.1 (2 pi 2 / 60)^2 / 9.81.
   const double w2 = 2 * 2 * kPi / 60;
   EXPECT_NEAR(froudeNumber(0.1, 2), 0.1 * w2 * w2 / 9.81, 1e-15);
   EXPECT_NEAR(froudeNumber(0.1, 80), 0.7155, 1e-4);
   EXPECT_NEAR(froudeNumber(0.1, 60, 10.0), 0.1 * 4 * kPi * kPi / 10, 1e-12);
-  const struct {
-    double rpm;
-    FlowRegime regime;
-  } paper[] = {{2, FlowRegime::Slumping},     {4, FlowRegime::Rolling},
-               {8, FlowRegime::Cascading},    {16, FlowRegime::Cascading},
-               {32, FlowRegime::Cascading},   {56, FlowRegime::Cataracting},
-               {80, FlowRegime::Cataracting}};
-  for (const auto& row : paper)
-    EXPECT_EQ(flowRegime(froudeNumber(0.1, row.rpm)), row.regime) << row.rpm << " rpm";
-  EXPECT_EQ(flowRegime(0.0), FlowRegime::Static);
-  EXPECT_EQ(flowRegime(1.0), FlowRegime::Centrifuging);
-  EXPECT_EQ(regimeName(FlowRegime::Cataracting), "cataracting");
+  EXPECT_EQ(froudeNumber(0.1, 0), 0.0);
   EXPECT_THROW(froudeNumber(0.1, -1), std::invalid_argument);
-  EXPECT_THROW(flowRegime(0.5, {1e-3, 1e-4, 0.2, 1.0}), std::invalid_argument);
+  EXPECT_THROW(froudeNumber(0.0, 2), std::invalid_argument);
 }
 
 }  // namespace

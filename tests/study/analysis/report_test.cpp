@@ -17,7 +17,8 @@ RunSummary run(double rpm, double ratio, double m, double radial, double steadyR
   r.rpm = rpm;
   r.volumeRatio = ratio;
   r.froude = froudeNumber(0.1, rpm);
-  r.regime = regimeName(flowRegime(r.froude));
+  r.regime = rpm <= 2 ? "slumping" : rpm <= 4 ? "rolling" : rpm <= 32 ? "cascading"
+                                                                      : "cataracting";  // paper's
   r.reposeAngle_deg = 33.9;
   r.reposeSpread_deg = 0.4;
   r.weightedLaceyBulk = m;
