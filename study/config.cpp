@@ -54,8 +54,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 enum class Type { Number, Integer, Unsigned, Text };
 // Bed: hashed into the bed id (and so into every run id using it). Run: run id only.
-// Analysis: neither (changing it reruns only analyses).
-enum class Scope { Bed, Run, Analysis };
+// Analysis: neither (changing it reruns only analyses). Study: how the study expands into runs
+// (in no id and in no run file; only in study files, never swept by the matrix).
+enum class Scope { Bed, Run, Analysis, Study };
 
 struct Value {
   double number = 0.0;
@@ -213,6 +214,14 @@ const std::vector<KeyDef>& schema() {
     }
     k.push_back(number("run.checkpoint_every_revolutions", 0, true, 1e4, false, R, "",
                        "checkpoint cadence (rounded to whole frames)", [](RunSpec& r) -> double& { return r.run.checkpointEveryRevolutions; }));
+    {
+      KeyDef d{"run.replicates", Type::Integer, 1, 1000, false, false, {}, Scope::Study, "", "1",
+               "runs per case, each from its own bed (replicate 1 keeps fill.seed, replicate k > 1 "
+               "a seed derived from fill.seed and k); cases.csv gives their mean and interval", {}, {}};
+      d.set = [](RunSpec& r, const Value& v) { r.run.replicates = static_cast<int>(v.integer); };
+      d.get = [](const RunSpec& r) { return std::to_string(r.run.replicates); };
+      k.push_back(d);
+    }
     k.push_back(analysisKey("cell_size_m", Type::Number, 0, true, 1, false, {}, "0.01",
                             "side of the square mixing-index cells (paper Fig. 4)"));
     k.push_back(analysisKey("min_occupancy", Type::Number, 0, false, 1e9, false, {}, "10",
@@ -646,6 +655,11 @@ void readDocument(const std::string& path, FileKind kind, Document& doc, Problem
           pr.add(kl.str() + ": matrix key '" + key + "': unknown key" + suggestion(key));
           continue;
         }
+        if (findKey(key)->scope == Scope::Study) {
+          pr.add(kl.str() + ": matrix key '" + key + "': a study setting, not a run parameter; " +
+                 "set it once outside the matrix");
+          continue;
+        }
         if (!m->second.IsSequence() || m->second.size() == 0) {
           pr.add(locOf(m->second, path).str() + ": matrix key '" + key + "' = " + nodeText(m->second) +
                  ": expected a non-empty list of values, e.g. [1, 2]");
@@ -826,6 +840,16 @@ std::string shortValue(const Parsed& p) {
   return b;
 }
 
+// Replicate k > 1 of a case: its own random stream, from splitmix64 (Steele et al. 2014) of the
+// base seed and k, so replicates of nearby base seeds do not share beds.
+std::uint64_t replicateSeed(std::uint64_t baseSeed, int k) {
+  if (k <= 1) return baseSeed;
+  std::uint64_t z = baseSeed + 0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(k);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
 void assignIds(RunSpec& r, const std::string& prefix, const std::string& bedPrefix) {
   r.id = (prefix.empty() ? std::string("run") : prefix) + "-" + runHash(r);
   r.bedId = (bedPrefix.empty() ? std::string("bed") : bedPrefix) + "-" + bedHash(r);
@@ -913,14 +937,27 @@ StudySpec loadStudy(const std::string& path) {
       if (p.def->scope == Scope::Bed) bedPrefix.append(bedPrefix.empty() ? "" : "-").append(tag);
       label.append(label.empty() ? "" : " ").append(lastComponent(matrix[k].first)).append("=").append(shown);
     }
-    RunSpec r = resolve(values, FileKind::Study, path, pr);
-    r.study = study.name;
-    r.matrixPoint = point;
-    r.label = label.empty() ? "base" : label;
-    assignIds(r, prefix, bedPrefix);
-    if (!ids.insert(r.id).second)
-      pr.add(doc.matrixLoc.str() + ": matrix gives the same run twice (" + r.label + ")");
-    study.runs.push_back(std::move(r));
+    const RunSpec resolved = resolve(values, FileKind::Study, path, pr);
+    for (int k = 1; k <= resolved.run.replicates; ++k) {
+      RunSpec r = resolved;
+      r.study = study.name;
+      r.matrixPoint = point;
+      r.caseLabel = label.empty() ? "base" : label;
+      r.label = r.caseLabel;
+      r.replicate = k;
+      std::string runPrefix = prefix, runBedPrefix = bedPrefix;
+      if (r.run.replicates > 1) {
+        r.fill.seed = replicateSeed(resolved.fill.seed, k);
+        const std::string tag = "rep" + std::to_string(k);
+        runPrefix.append(runPrefix.empty() ? "" : "-").append(tag);
+        runBedPrefix.append(runBedPrefix.empty() ? "" : "-").append(tag);
+        r.label.append(" replicate=").append(std::to_string(k));
+      }
+      assignIds(r, runPrefix, runBedPrefix);
+      if (!ids.insert(r.id).second)
+        pr.add(doc.matrixLoc.str() + ": matrix gives the same run twice (" + r.label + ")");
+      study.runs.push_back(std::move(r));
+    }
     more = false;
     for (std::size_t k = matrix.size(); k-- > 0;) {
       if (++idx[k] < matrix[k].second.size()) {

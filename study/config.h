@@ -44,6 +44,7 @@ struct RunSettings {
   double revolutions = 10.0;               // drum revolutions simulated after the bed settled
   int framesPerRevolution = 20;            // frames written per revolution (frame 0 at start)
   double checkpointEveryRevolutions = 1.0; // engine checkpoint cadence (rounded to frames)
+  int replicates = 1;                      // runs per case (run.replicates; not in the run id)
 };
 
 // One resolved run: every engine parameter, the run cadence and the analysis settings, with
@@ -63,7 +64,10 @@ struct RunSpec {
   // analysisNumber()/analysisText(). Not part of the run id: changing them reruns only analyses.
   std::map<std::string, std::string> analysis;
   std::vector<std::pair<std::string, std::string>> matrixPoint;  // swept key -> value text
-  std::string label;   // e.g. "paper_rpm=8 volume_ratio=0.5" ("base" without a matrix)
+  std::string label;   // e.g. "paper_rpm=8 volume_ratio=0.5" ("base" without a matrix), with
+                       // " replicate=k" when the study has run.replicates > 1
+  std::string caseLabel;  // the label without the replicate: the case the run belongs to
+  int replicate = 1;      // 1 .. run.replicates
   std::string id;      // run id: readable prefix + content hash, the folder runs/<id>/
   std::string bedId;   // bed id: runs with equal bed parameters share beds/<bedId>.bed
   std::map<std::string, Location> where;  // key -> where its value was written

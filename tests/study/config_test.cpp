@@ -392,6 +392,53 @@ TEST(StudyConfig, TextsTheYamlParserNeverFinishesAreRefused) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 30.0);
 }
 
+TEST(StudyConfig, ReplicatesRunEachCaseFromItsOwnBedSharedAcrossSpeeds) {
+  ScratchDir d("replicates");
+  const std::string one = d.file("one.yaml"), three = d.file("three.yaml");
+  writeText(one, kStudy);
+  writeText(three, edited("  revolutions: 2\n", "  revolutions: 2\n  replicates: 3\n"));
+  const StudySpec a = loadStudy(one), b = loadStudy(three);
+  ASSERT_EQ(a.runs.size(), 6u);
+  ASSERT_EQ(b.runs.size(), 18u);
+  // One replicate: the runs of a study without the key, ids and labels unchanged.
+  for (const RunSpec& r : a.runs) {
+    EXPECT_EQ(r.replicate, 1);
+    EXPECT_EQ(r.label, r.caseLabel);
+    EXPECT_EQ(r.fill.seed, 7u);
+  }
+  std::set<std::string> ids, beds;
+  std::set<std::uint64_t> seeds;
+  for (std::size_t i = 0; i < b.runs.size(); ++i) {
+    const RunSpec& r = b.runs[i];
+    const RunSpec& c = a.runs[i / 3];  // replicates follow their case
+    EXPECT_EQ(r.replicate, static_cast<int>(i % 3) + 1);
+    EXPECT_EQ(r.caseLabel, c.label);
+    EXPECT_EQ(r.label, c.label + " replicate=" + std::to_string(r.replicate));
+    EXPECT_DOUBLE_EQ(r.sim.drum.rpm, c.sim.drum.rpm);
+    EXPECT_EQ(r.fill.seed == 7u, r.replicate == 1) << r.label;
+    ids.insert(r.id);
+    beds.insert(r.bedId);
+    seeds.insert(r.fill.seed);
+  }
+  EXPECT_EQ(ids.size(), 18u);
+  EXPECT_EQ(seeds.size(), 3u);   // one seed per replicate number, whatever the case
+  EXPECT_EQ(beds.size(), 2u * 3u);  // 2 volume ratios x 3 replicates, shared by the 3 speeds
+  // The replicate count is no run parameter: replicate 1 keeps the seed, so its run text (and
+  // its hash) is the single-replicate run's.
+  EXPECT_EQ(b.runs[0].id.substr(b.runs[0].id.rfind('-')), a.runs[0].id.substr(a.runs[0].id.rfind('-')));
+  EXPECT_NE(canonicalRunText(b.runs[1]).find("seed: " + std::to_string(b.runs[1].fill.seed)), std::string::npos);
+}
+
+TEST(StudyConfig, ReplicatesAreAStudySettingInRange) {
+  ScratchDir d("replicates_bad");
+  const std::string f = d.file("s.yaml");
+  writeText(f, edited("  revolutions: 2\n", "  revolutions: 2\n  replicates: 0\n"));
+  EXPECT_NE(errorOf(f).find(f + ":10: key 'run.replicates' = 0: allowed range [1, 1000]"), std::string::npos)
+      << errorOf(f);
+  writeText(f, edited("  fill.volume_ratio: [1, 1/3]\n", "  fill.volume_ratio: [1, 1/3]\n  run.replicates: [1, 2]\n"));
+  EXPECT_NE(errorOf(f).find(f + ":16: matrix key 'run.replicates': a study setting"), std::string::npos) << errorOf(f);
+}
+
 TEST(StudyConfig, ShippedStudiesAreValid) {
   for (const char* name : {"ci", "reduced", "paper"}) {
     const std::string path = std::string(DRUMSEG_SOURCE_DIR) + "/studies/" + name + ".yaml";
@@ -408,8 +455,13 @@ TEST(StudyConfig, ShippedStudiesAreValid) {
     EXPECT_TRUE(slow && fast) << name;
     EXPECT_GE(ratios.size(), 2u) << name;
     if (std::string(name) != "ci") {
-      EXPECT_EQ(st.runs.size(), 21u) << name;  // 7 speeds x 3 ratios
-      EXPECT_EQ(st.beds().size(), 3u) << name;
+      const std::size_t replicates = st.runs.front().run.replicates;
+      EXPECT_EQ(st.runs.size(), 21u * replicates) << name;  // 7 speeds x 3 ratios
+      EXPECT_EQ(st.beds().size(), 3u * replicates) << name;
+    }
+    // The default study gives every case an interval (issue: replicates >= 3).
+    if (std::string(name) == "reduced") {
+      EXPECT_GE(st.runs.front().run.replicates, 3) << name;
     }
   }
   // Table 2 exactly.
