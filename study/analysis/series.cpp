@@ -59,6 +59,9 @@ SteadyState steadyState(std::span<const double> times, std::span<const double> v
   std::size_t i = n;
   while (i > 0 && std::abs(values[i - 1] - out.finalMean) <= out.band) --i;
   if (i == n) return out;  // the last sample is outside
+  // Settled only inside the tail that defines the level: the run ended before the level was
+  // seen to hold (a level measured from the run's own end is always "reached" at its end).
+  if (i > n - std::min(tail, n)) return out;
   out.reached = true;
   out.index = i;
   out.time = times[i];

@@ -18,7 +18,9 @@ SeriesStats seriesStats(std::span<const double> values, std::size_t first = 0);
 
 // Steady state: the final level is the mean of the last tailFraction of the samples; the band
 // around it is +/- max(minBand, nSigma * stddev of that tail). The steady state starts at the
-// first sample after which every later sample stays inside the band.
+// first sample after which every later sample stays inside the band, and it must start before
+// the tail: a series that enters the band only within the tail that defines it has not been
+// seen to stay there (the run ended first), so it has no steady state.
 struct SteadyStateParams {
   double tailFraction = 0.25;  // share of the series (at its end) that defines the final level,
                                // (0, 1]
@@ -27,7 +29,8 @@ struct SteadyStateParams {
 };
 
 struct SteadyState {
-  bool reached = false;  // false: the last sample lies outside the band (or < 2 samples)
+  bool reached = false;  // false: the band is entered only within the tail, the last sample
+                         // lies outside it, or < 2 samples
   std::size_t index = 0;   // first sample of the steady state
   double time = 0;         // times[index], in the units of `times` (s or revolutions)
   double finalMean = 0;    // mean of the tail

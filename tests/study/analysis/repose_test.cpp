@@ -91,6 +91,16 @@ TEST(Series, StatsAndSteadyState) {
   std::vector<double> ramp;
   for (int i = 0; i <= 400; ++i) ramp.push_back(i * i * 1e-4);
   EXPECT_FALSE(steadyState(t, ramp, {0.25, 0.0, 0.001}).reached);
+  // A ramp down to 0.02 at t = 36 of 40: the last 25 % (t >= 30) has mean 0.0291, its band
+  // +/- 0.01 is entered at t = 32.2, inside that tail: not seen to hold, no steady state.
+  std::vector<double> late;
+  for (double ti : t) late.push_back(ti < 36 ? 0.2 - 0.005 * ti : 0.02);
+  EXPECT_FALSE(steadyState(t, late, {0.25, 0.0, 0.01}).reached);
+  // The same step at 60 % of the run is a steady state from t = 24.
+  for (int i = 0; i <= 400; ++i) late[i] = i < 240 ? 0.5 : 0.1;
+  const SteadyState early = steadyState(t, late, {0.25, 0.0, 0.01});
+  ASSERT_TRUE(early.reached);
+  EXPECT_NEAR(early.time, 24.0, 1e-9);
 }
 
 }  // namespace
