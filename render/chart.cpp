@@ -14,6 +14,7 @@
 #include <vtkDoubleArray.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkPen.h>
+#include <vtkPlotArea.h>
 #include <vtkPlotLine.h>
 #include <vtkPlotPoints.h>
 #include <vtkRenderer.h>
@@ -43,6 +44,13 @@ void validate(const ChartPanel& panel, std::size_t index) {
       throw std::invalid_argument(where + " series '" + s.label + "': x has " +
                                   std::to_string(s.x.size()) + " points, y " +
                                   std::to_string(s.y.size()));
+    if (!s.low.empty() || !s.high.empty()) {
+      if (s.low.size() != s.x.size() || s.high.size() != s.x.size())
+        throw std::invalid_argument(where + " series '" + s.label + "': band has " +
+                                    std::to_string(s.low.size()) + " low and " +
+                                    std::to_string(s.high.size()) + " high values for " +
+                                    std::to_string(s.x.size()) + " points");
+    }
     bool anyFinite = false;
     for (std::size_t i = 0; i < s.x.size(); ++i)
       anyFinite = anyFinite || (std::isfinite(s.x[i]) && std::isfinite(s.y[i]));
@@ -64,12 +72,19 @@ void styleText(vtkTextProperty* p, int size_px, bool bold = false) {
 std::pair<double, double> axisRange(const Axis& a, const ChartPanel& panel, bool isX) {
   if (std::isfinite(a.min) && std::isfinite(a.max)) return {a.min, a.max};
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  auto include = [&](double x, double v) {
+    if (!std::isfinite(x) || !std::isfinite(v) || (a.logScale && !(v > 0.0))) return;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  };
   for (const Series& s : panel.series)
     for (std::size_t i = 0; i < s.x.size(); ++i) {
-      const double v = isX ? s.x[i] : s.y[i];
-      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || (a.logScale && !(v > 0.0))) continue;
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
+      if (!std::isfinite(s.y[i])) continue;
+      include(s.x[i], isX ? s.x[i] : s.y[i]);
+      if (!isX && !s.low.empty()) {  // the band is seen in full
+        include(s.x[i], s.low[i]);
+        include(s.x[i], s.high[i]);
+      }
     }
   if (!std::isfinite(lo)) return {a.logScale ? 0.1 : 0.0, 1.0};
   if (a.logScale) {
@@ -99,6 +114,32 @@ void setupAxis(vtkAxis* axis, const Axis& a, const ChartPanel& panel, bool isX, 
   axis->GetGridPen()->SetColor(225, 225, 225);
 }
 
+void addBand(vtkChartXY* chart, const Series& s, const Rgb& c) {
+  auto table = vtkSmartPointer<vtkTable>::New();
+  auto xs = vtkSmartPointer<vtkDoubleArray>::New(), lo = vtkSmartPointer<vtkDoubleArray>::New(),
+       hi = vtkSmartPointer<vtkDoubleArray>::New();
+  xs->SetName("x");
+  lo->SetName("low");
+  hi->SetName("high");
+  for (std::size_t i = 0; i < s.x.size(); ++i)
+    if (std::isfinite(s.x[i]) && std::isfinite(s.low[i]) && std::isfinite(s.high[i])) {
+      xs->InsertNextValue(s.x[i]);
+      lo->InsertNextValue(s.low[i]);
+      hi->InsertNextValue(s.high[i]);
+    }
+  if (xs->GetNumberOfTuples() == 0) return;
+  table->AddColumn(xs);
+  table->AddColumn(lo);
+  table->AddColumn(hi);
+  auto* area = vtkPlotArea::SafeDownCast(chart->AddPlot(vtkChart::AREA));
+  area->SetInputData(table);
+  area->SetInputArray(0, "x");
+  area->SetInputArray(1, "low");
+  area->SetInputArray(2, "high");
+  area->SetColor(c.r, c.g, c.b, 60);  // translucent: overlapping bands stay readable
+  area->SetLegendVisibility(false);
+}
+
 // Adds one panel's chart to the scene, filling the rectangle (scene coordinates: origin at the
 // bottom left of the window, pixels).
 vtkSmartPointer<vtkChartXY> addChart(vtkContextScene* scene, const ChartPanel& panel, float x0,
@@ -113,6 +154,13 @@ vtkSmartPointer<vtkChartXY> addChart(vtkContextScene* scene, const ChartPanel& p
   // Room for tick labels and axis titles.
   chart->SetBorders(font_px * 5, font_px * 4, font_px * 2, font_px * 3);
 
+  // Bands first, so that every line and marker is drawn over them.
+  int bandPalette = 0;
+  for (const Series& s : panel.series) {
+    const Rgb c = s.colour ? *s.colour : kSeriesPalette[bandPalette++ % kSeriesPaletteSize];
+    if (s.low.empty()) continue;
+    addBand(chart, s, c);
+  }
   int paletteIndex = 0;
   bool anyLabel = false;
   for (const Series& s : panel.series) {

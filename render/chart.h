@@ -30,6 +30,10 @@ struct Series {
   bool line = true;              // false: markers only (experimental points)
   double lineWidth_px = 2.5;
   double markerSize_px = 8.0;
+  // A translucent band in the series' colour from low[i] to high[i] at x[i] (a confidence
+  // interval, or the spread over replicates); empty: none. Same length as x; points with a
+  // non-finite bound are left out of the band. The band is drawn below every line.
+  std::vector<double> low, high;
 };
 
 struct Axis {

@@ -193,6 +193,40 @@ TEST_F(ChartTest, GridPlacesPanelsInCells) {
   }
 }
 
+// A band from 0.3 to 0.7 around y = 0.5 on fixed axes [0, 1]^2: in each column the tinted
+// (translucent red over white) rows span 0.4 of the plot height, to within 3 px, centred on
+// the line, and a band of the wrong length is refused.
+TEST_F(ChartTest, BandCoversItsIntervalBelowTheLine) {
+  OffscreenContext ctx(64, 64);
+  Series s{"", {0.0, 0.5, 1.0}, {0.5, 0.5, 0.5}};
+  s.low = {0.3, 0.3, 0.3};
+  s.high = {0.7, 0.7, 0.7};
+  ChartPanel panel = redLinePanel({"x", 0.0, 1.0}, {"y", 0.0, 1.0}, s);
+  panel.legend = false;
+  const auto path = test::outDir() / "chart_band.png";
+  const PlotArea a = writeChart(ctx, panel, 900, 600, path);
+  const test::Pixels p = test::load(path);
+  auto tinted = [](const std::uint8_t* q) { return q[0] > 235 && q[1] > 150 && q[1] < 230 && q[2] > 150 && q[2] < 230; };
+  const double height = a.bottom_px - a.top_px;
+  int columns = 0;
+  for (int col = static_cast<int>(a.left_px + 20); col < a.right_px - 20; col += 37) {
+    int first = -1, last = -1;
+    for (int y = static_cast<int>(a.top_px); y <= static_cast<int>(a.bottom_px); ++y)
+      if (tinted(p.at(col, y)) || isRed(p.at(col, y))) {
+        if (first < 0) first = y;
+        last = y;
+      }
+    ASSERT_GE(first, 0) << "no band in column " << col;
+    EXPECT_NEAR(last - first + 1, 0.4 * height, 3.0) << col;
+    EXPECT_NEAR(0.5 * (first + last + 1), a.bottom_px - 0.5 * height, 3.0) << col;
+    EXPECT_NEAR(meanRow(p, col, first, last, isRed), a.bottom_px - 0.5 * height, 1.5) << col;
+    ++columns;
+  }
+  EXPECT_GT(columns, 10);
+  panel.series[0].high = {0.7};
+  EXPECT_THROW(writeChart(ctx, panel, 300, 200, test::outDir() / "bad.png"), std::invalid_argument);
+}
+
 TEST_F(ChartTest, RejectsBadInput) {
   OffscreenContext ctx(64, 64);
   ChartPanel panel;
