@@ -212,4 +212,71 @@ Interval slopeInterval(std::span<const double> x, std::span<const double> y, dou
   return r;
 }
 
+double normalQuantile(double p) {
+  if (!(p > 0 && p < 1)) throw std::invalid_argument("normalQuantile: p = " + std::to_string(p) + ": allowed (0, 1)");
+  if (p < 0.5) return -normalQuantile(1 - p);
+  double lo = 0, hi = 40;  // P(Z > z) = erfc(z / sqrt 2) / 2 falls as z grows
+  for (int i = 0; i < 200 && hi - lo > 1e-13; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (0.5 * std::erfc(mid / std::sqrt(2.0)) > 1 - p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+namespace {
+
+void requireSigma(double sigma) {
+  if (!(sigma > 0) || !std::isfinite(sigma))
+    throw std::invalid_argument("known sigma = " + std::to_string(sigma) + ": allowed (0, inf)");
+}
+
+Interval withHalfWidth(Interval r, double half) {
+  r.df = kNaN;
+  r.low = r.value - half;
+  r.high = r.value + half;
+  return r;
+}
+
+}  // namespace
+
+Interval meanIntervalKnownSigma(std::span<const double> values, double sigma, double level) {
+  requireLevel(level);
+  requireSigma(sigma);
+  Interval r = meanInterval(values, level);
+  if (r.n < 1) return r;
+  return withHalfWidth(r, normalQuantile(0.5 * (1 + level)) * sigma / std::sqrt(r.n));
+}
+
+Interval differenceIntervalKnownSigma(std::span<const double> a, std::span<const double> b,
+                                      double sigma, double level) {
+  requireLevel(level);
+  requireSigma(sigma);
+  const std::vector<double> va = finite(a), vb = finite(b);
+  Interval r;
+  r.n = static_cast<int>(va.size() + vb.size());
+  r.sd = kNaN;
+  r.value = mean(va) - mean(vb);
+  if (va.empty() || vb.empty()) {
+    r.low = r.high = r.df = kNaN;
+    return r;
+  }
+  const double se = sigma * std::sqrt(1.0 / va.size() + 1.0 / vb.size());
+  return withHalfWidth(r, normalQuantile(0.5 * (1 + level)) * se);
+}
+
+Interval slopeIntervalKnownSigma(std::span<const double> x, std::span<const double> y,
+                                 double sigma, double level) {
+  requireSigma(sigma);
+  Interval r = slopeInterval(x, y, level);  // the slope, and NaN when x has no spread
+  if (!std::isfinite(r.value)) return r;
+  double mx = 0, sxx = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (std::isfinite(x[i]) && std::isfinite(y[i])) mx += x[i], ++n;
+  mx /= n;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (std::isfinite(x[i]) && std::isfinite(y[i])) sxx += (x[i] - mx) * (x[i] - mx);
+  return withHalfWidth(r, normalQuantile(0.5 * (1 + level)) * sigma / std::sqrt(sxx));
+}
+
 }  // namespace drumseg::analysis

@@ -43,4 +43,14 @@ Interval differenceInterval(std::span<const double> a, std::span<const double> b
 // x without spread. Pairs with a non-finite x or y are left out.
 Interval slopeInterval(std::span<const double> x, std::span<const double> y, double level = 0.95);
 
+// The same three intervals when the standard deviation of a single value is known from
+// elsewhere (a study with one run per case, judged with the bed-to-bed sigma measured from
+// another study's replicates): normal quantiles instead of t, sigma instead of the sample sd.
+double normalQuantile(double p);  // P(Z <= z) = p, 0 < p < 1
+Interval meanIntervalKnownSigma(std::span<const double> values, double sigma, double level = 0.95);
+Interval differenceIntervalKnownSigma(std::span<const double> a, std::span<const double> b,
+                                      double sigma, double level = 0.95);
+Interval slopeIntervalKnownSigma(std::span<const double> x, std::span<const double> y,
+                                 double sigma, double level = 0.95);
+
 }  // namespace drumseg::analysis

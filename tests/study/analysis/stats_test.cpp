@@ -93,3 +93,31 @@ TEST(Stats, BootstrapIntervalSpansThePossibleResampledMeans) {
 
 }  // namespace
 }  // namespace drumseg::analysis
+
+namespace drumseg::analysis {
+namespace {
+
+TEST(Stats, KnownSigmaIntervalsUseTheNormalQuantile) {
+  EXPECT_NEAR(normalQuantile(0.975), 1.95996398, 1e-8);
+  EXPECT_NEAR(normalQuantile(0.95), 1.64485363, 1e-8);
+  EXPECT_NEAR(normalQuantile(0.05), -1.64485363, 1e-8);
+  // One value with sigma 0.01: +/- 1.96 sigma.
+  const std::vector<double> one = {0.2};
+  const Interval m = meanIntervalKnownSigma(one, 0.01);
+  EXPECT_NEAR(m.low, 0.2 - 0.0195996398, 1e-9);
+  EXPECT_NEAR(m.high, 0.2 + 0.0195996398, 1e-9);
+  // Two single values: sigma sqrt(2).
+  const std::vector<double> a = {0.30}, b = {0.25};
+  const Interval d = differenceIntervalKnownSigma(a, b, 0.01);
+  EXPECT_NEAR(d.value, 0.05, 1e-12);
+  EXPECT_NEAR(d.high - d.value, 1.95996398 * 0.01 * std::sqrt(2.0), 1e-9);
+  // Slope over x = {0, 1, 2}: Sxx = 2, se = sigma / sqrt 2.
+  const std::vector<double> x = {0, 1, 2}, y = {0.1, 0.2, 0.3};
+  const Interval s = slopeIntervalKnownSigma(x, y, 0.01);
+  EXPECT_NEAR(s.value, 0.1, 1e-12);
+  EXPECT_NEAR(s.high - s.value, 1.95996398 * 0.01 / std::sqrt(2.0), 1e-9);
+  EXPECT_THROW(meanIntervalKnownSigma(one, 0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace drumseg::analysis
