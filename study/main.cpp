@@ -1,6 +1,7 @@
 // The drumseg command: `drumseg <command> [args]`. Each command is one row of kCommands.
 #include <cstring>
 #include <filesystem>
+#include <cstdlib>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -63,7 +64,15 @@ int cmdPlan(const Args& in) {
   opt.drumsegPath = takeOption(a, "--drumseg", "");
   if (takeFlag(a, "--calibrate")) opt.calibrate = 1;
   if (takeFlag(a, "--no-calibrate")) opt.calibrate = 0;
-  if (a.size() != 1) return usageError("plan STUDY.yaml [--out DIR] [--calibrate|--no-calibrate]");
+  const std::string jobs = takeOption(a, "--jobs", "0");
+  char* end = nullptr;
+  const long n = std::strtol(jobs.c_str(), &end, 10);
+  if (jobs.empty() || *end != '\0' || n < 0 || n > 4096) {
+    std::cerr << "drumseg plan: --jobs " << jobs << ": allowed an integer in [0, 4096] (0: cores / threads per run)\n";
+    return 2;
+  }
+  opt.jobs = static_cast<int>(n);
+  if (a.size() != 1) return usageError("plan STUDY.yaml [--out DIR] [--calibrate|--no-calibrate] [--jobs N]");
   planStudy(a[0], out.empty() ? defaultOut(a[0]) : out, opt, std::cout);
   return 0;
 }
@@ -111,7 +120,7 @@ int cmdKeys(const Args&) {
 }
 
 const Command kCommands[] = {
-    {"plan", "plan STUDY.yaml [--out DIR] [--calibrate|--no-calibrate]",
+    {"plan", "plan STUDY.yaml [--out DIR] [--calibrate|--no-calibrate] [--jobs N]",
      "validate a study, write its run specs and DIR/study.mk, print the estimated cost", cmdPlan},
     {"submit", "submit STUDY.yaml --slurm [--out DIR] [--partition P] [--account A] [--time HH:MM:SS] "
                "[--cpus-per-task N] [--mem M] [--max-parallel K] [--dry-run]",

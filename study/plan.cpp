@@ -15,6 +15,7 @@
 #include <iostream>
 #include <map>
 #include <sstream>
+#include <thread>
 
 #include <yaml-cpp/yaml.h>
 
@@ -137,20 +138,30 @@ namespace {
 // Each run's time on one core from its probed speed (study/speed_probe.h), kept per run id in
 // DIR/engine_speed.txt for this engine version; probed when missing (calibrate -1) or asked
 // (1), else the stored or the assumed speed.
+// make -jN from the Makefile runs one run per core; a run of T threads takes T of them.
+int defaultJobs(const StudySpec& st) {
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = st.runs.empty() ? 1 : st.runs.front().sim.integration.threads;
+  return threads <= 0 ? 1 : std::max(1, cores / threads);
+}
+
 void estimateCost(const StudySpec& st, const fs::path& outDir, const PlanOptions& options, CostEstimate& cost,
                   std::ostream& console) {
   const fs::path speedFile = outDir / "engine_speed.txt";
   auto stored = readKeyValues(speedFile);
-  bool haveAll = stored["engine_version"] == engineVersion();
+  cost.jobs = options.jobs > 0 ? options.jobs : defaultJobs(st);
+  bool haveAll = stored["engine_version"] == engineVersion() && stored["concurrent"] == std::to_string(cost.jobs);
   for (const RunSpec& r : st.runs) haveAll = haveAll && stored.count("run_" + r.id);
   std::map<std::string, double> rates;
   if (options.calibrate == 1 || (options.calibrate == -1 && !haveAll)) {
-    console << "drumseg plan: probing the engine's speed on each run's beads, turning (1 thread)\n";
+    console << "drumseg plan: probing the engine's speed on each run's beads, turning (1 thread, " << cost.jobs
+            << " at once as make -j" << cost.jobs << " runs them)\n";
     const auto t0 = std::chrono::steady_clock::now();
-    rates = probeRunSpeeds(st, console);
+    rates = probeRunSpeeds(st, console, cost.jobs);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::ostringstream s;
-    s << "engine_version " << engineVersion() << "\nmeasured " << utcNow() << "\nhow probe of " << st.runs.size()
+    s << "engine_version " << engineVersion() << "\nmeasured " << utcNow() << "\nconcurrent " << cost.jobs
+      << "\nhow probe of " << st.runs.size()
       << " runs, " << std::setprecision(3) << wall << " s\n" << std::setprecision(17);  // rates exactly
     for (const auto& [id, rate] : rates) s << "run_" << id << " " << rate << "\n";
     writeIfChanged(speedFile, s.str());
@@ -271,8 +282,8 @@ PlanResult planStudy(const std::string& studyPath, const fs::path& outDirIn, con
     << outDir.string() << "/study.mk (" << res.written.size() << " files written or changed)\n";
   o << std::setprecision(3) << "  cost: " << c.runParticleSteps << " particle-steps in runs + up to " << c.bedParticleSteps
     << " settling the beds\n  engine speed " << c.particleStepsPerCoreSecond << " particle-steps/s per core (the runs' mean), "
-    << c.speedSource << "\n  estimate: " << c.coreHours() << " core-hours (" << formatDuration(c.coreHours() * 3600 / 2)
-    << " wall on 2 cores with make -j2)\n";
+    << c.speedSource << "\n  estimate: " << c.coreHours() << " core-hours (" << formatDuration(c.coreHours() * 3600 / c.jobs)
+    << " wall with make -j" << c.jobs << ")\n";
   for (const auto& [frames, n] : schedules)
     o << "  " << n[0] << (n[0] == 1 ? " run: " : " runs: ") << frames << ", " << n[1]
       << (n[1] == n[2] ? std::string() : " to " + std::to_string(n[2])) << " steps" << (n[0] == 1 ? "\n" : " each\n");

@@ -28,13 +28,18 @@ struct PlanOptions {
   // minute), 0 = use the stored probe DIR/engine_speed.txt or, without one, an assumed 5e6
   // particle-steps/s per core; -1 = probe unless every run has a stored probe of this version.
   int calibrate = -1;
+  // Runs at once (make -jN): the probe runs this many side by side and the wall estimate
+  // spreads the runs over them. 0: the cores / the study's threads per run (at least 1).
+  int jobs = 0;
 };
 
 struct CostEstimate {
   double runParticleSteps = 0;  // all runs
   double bedParticleSteps = 0;  // all beds, upper bound (two settling phases of max_settle_time_s)
   double particleStepsPerCoreSecond = 0;  // the runs' mean, weighted by their particle-steps
-  std::map<std::string, double> runSeconds;  // run id -> estimated wall time on one core
+  std::map<std::string, double> runSeconds;  // run id -> estimated wall time on one core,
+                                             // with `jobs` runs at once
+  int jobs = 1;                 // runs at once the estimate is for (make -jN)
   std::string speedSource;      // "probed now ...", "probed on ... (stored)", "assumed ..."
   double coreHours() const;
 };

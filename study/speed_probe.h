@@ -7,7 +7,13 @@
 // bed (settling capped at 0.3 s simulated), then turned at the run's Froude number, 2,000
 // steps to set the bed moving and rebuild the neighbour lists, then 2,000 steps timed. Per
 // particle-step the cost depends on the local packing, not the drum's size, so the small drum
-// stands for a large one. One fill per bed, one thread.
+// stands for a large one. One fill per bed, one thread per probe.
+//
+// `concurrent` probes run at once, as make -jN runs N runs side by side: each is timed while the
+// others step (a probe that finishes early keeps stepping until all are done), so the rate
+// includes what runs sharing the machine cost each other (caches, memory bandwidth, cores that
+// are hyperthreads of one). On this project's 2-core host two runs at once go ~1.6x slower each
+// than one alone, which a lone probe does not see.
 #pragma once
 
 #include <iosfwd>
@@ -18,7 +24,7 @@
 
 namespace drumseg::study {
 
-// particle-steps/s on one thread, by run id.
-std::map<std::string, double> probeRunSpeeds(const StudySpec& study, std::ostream& log);
+// particle-steps/s of each run on one thread with `concurrent` (>= 1) runs at once, by run id.
+std::map<std::string, double> probeRunSpeeds(const StudySpec& study, std::ostream& log, int concurrent = 1);
 
 }  // namespace drumseg::study

@@ -48,5 +48,29 @@ TEST(SpeedProbe, EachRunGetsItsOwnRateStoredAndReused) {
   EXPECT_NEAR(b.cost.coreHours(), a.cost.coreHours(), 1e-6 * a.cost.coreHours());
 }
 
+// Probed two at once (make -j2): the file says so, and an estimate for another job count is
+// probed again, since runs that share the machine go at other speeds.
+TEST(SpeedProbe, ProbesRunAsManyAtOnceAsTheRunsWill) {
+  ScratchDir d("speed_probe_jobs");
+  writeText(d.file("p.yaml"),
+            "study: p\ndrum: {radius_m: 0.008, length_m: 0.003}\nintegration: {threads: 1, max_overlap_fraction: 0.5}\n"
+            "fill: {seed: 3, max_settle_time_s: 0.3}\nrun: {revolutions: 0.5, frames_per_revolution: 10}\n"
+            "matrix:\n  drum.rpm: [10, 30, 60]\n");
+  PlanOptions opt;
+  opt.drumsegPath = "/bin/false";
+  opt.jobs = 2;
+  std::ostringstream log;
+  const PlanResult a = planStudy(d.file("p.yaml"), d.path() / "out", opt, log);
+  EXPECT_NE(log.str().find("2 at once as make -j2 runs them"), std::string::npos) << log.str();
+  EXPECT_NE(log.str().find("wall with make -j2"), std::string::npos) << log.str();
+  EXPECT_EQ(a.cost.jobs, 2);
+  EXPECT_NE(readText((a.outDir / "engine_speed.txt").string()).find("\nconcurrent 2\n"), std::string::npos);
+  for (const RunSpec& r : a.study.runs) EXPECT_GT(a.cost.runSeconds.at(r.id), 0.0) << r.label;
+  opt.jobs = 1;
+  std::ostringstream again;
+  planStudy(d.file("p.yaml"), d.path() / "out", opt, again);
+  EXPECT_NE(again.str().find("1 at once"), std::string::npos) << again.str();
+}
+
 }  // namespace
 }  // namespace drumseg::study
