@@ -243,8 +243,12 @@ PlanResult planStudy(const std::string& studyPath, const fs::path& outDirIn, con
      << "D := $(abspath $(dir $(SELF)))\n"
      << "STUDY_FILE := $(D)/study.yaml\n\n"
      << ".PHONY: all outputs beds runs analysis figures\n"
+     // The beds first, on their own: runs that wait for a bed are started by make in no useful
+     // order (GNU make 4.3 starts the last waiter first), runs whose beds exist in list order,
+     // which puts the slowest speeds first.
      << "all:\n"
-     << "\t@$(MAKE) --no-print-directory -k -f $(SELF) outputs; rc=$$?; \\\n"
+     << "\t@$(MAKE) --no-print-directory -k -f $(SELF) beds; \\\n"
+     << "\t$(MAKE) --no-print-directory -k -f $(SELF) outputs; rc=$$?; \\\n"
      << "\tif [ $$rc -ne 0 ]; then echo \"drumseg: figures from the runs that finished\"; \\\n"
      << "\t  $(DRUMSEG) figures $(STUDY_FILE) --out $(D) || true; fi; \\\n"
      << "\t$(DRUMSEG) status $(STUDY_FILE) --out $(D); \\\n"
