@@ -1,14 +1,20 @@
 #include "study/analysis/report.h"
 
+#include "study/analysis/cases.h"
+#include "study/analysis/stats.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <sstream>
 
 namespace drumseg::analysis {
 namespace {
+
+constexpr double kNaNReport = std::numeric_limits<double>::quiet_NaN();
 
 std::string fmt(double v, const char* f = "%.6g") {
   if (std::isnan(v)) return "nan";
@@ -26,46 +32,6 @@ std::string csvField(const std::string& s) {
 }
 
 bool same(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(1.0, std::abs(b)); }
-
-bool flowing(const RunSummary& r) { return r.regime == "rolling" || r.regime == "cascading"; }
-
-// Spearman rank correlation (average ranks for ties).
-double spearman(std::vector<double> x, std::vector<double> y) {
-  auto ranks = [](const std::vector<double>& v) {
-    std::vector<std::size_t> idx(v.size());
-    std::iota(idx.begin(), idx.end(), 0);
-    std::sort(idx.begin(), idx.end(), [&](auto a, auto b) { return v[a] < v[b]; });
-    std::vector<double> r(v.size());
-    for (std::size_t i = 0; i < idx.size();) {
-      std::size_t j = i;
-      while (j + 1 < idx.size() && v[idx[j + 1]] == v[idx[i]]) ++j;
-      for (std::size_t k = i; k <= j; ++k) r[idx[k]] = 0.5 * (i + j);
-      i = j + 1;
-    }
-    return r;
-  };
-  const auto rx = ranks(x), ry = ranks(y);
-  const double n = static_cast<double>(x.size());
-  const double mx = (n - 1) / 2;
-  double sxy = 0, sxx = 0, syy = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    sxy += (rx[i] - mx) * (ry[i] - mx);
-    sxx += (rx[i] - mx) * (rx[i] - mx);
-    syy += (ry[i] - mx) * (ry[i] - mx);
-  }
-  return (sxx > 0 && syy > 0) ? sxy / std::sqrt(sxx * syy) : std::nan("");
-}
-
-const RunSummary* find(std::span<const RunSummary> runs, double rpm, double ratio) {
-  for (const auto& r : runs)
-    if (same(r.rpm, rpm) && same(r.volumeRatio, ratio)) return &r;
-  return nullptr;
-}
-
-Finding verdict(std::string claim, bool tested, bool ok, std::string evidence) {
-  return {std::move(claim), !tested ? "not tested" : (ok ? "reproduced" : "not reproduced"),
-          std::move(evidence)};
-}
 
 }  // namespace
 
@@ -100,161 +66,374 @@ void writeSummaryCsv(std::ostream& out, std::span<const RunSummary> runs) {
   for (const auto& r : runs) out << summaryCsvRow(r) << '\n';
 }
 
-std::vector<Finding> paperFindings(std::span<const RunSummary> runs) {
-  std::vector<Finding> out;
-  // Groups by volume ratio and by rpm (keys rounded to tolerate float noise).
-  std::map<long long, std::vector<const RunSummary*>> byRatio, byRpm;
-  for (const auto& r : runs) {
-    byRatio[std::llround(r.volumeRatio * 1e6)].push_back(&r);
-    byRpm[std::llround(r.rpm * 1e6)].push_back(&r);
-  }
-
-  {  // 1
-    bool tested = false, ok = true;
-    std::string ev;
-    for (auto& [key, group] : byRatio) {
-      std::vector<const RunSummary*> g;
-      for (auto* r : group)
-        if (flowing(*r) && !std::isnan(r->weightedLaceyBulk)) g.push_back(r);
-      if (g.size() < 3) continue;
-      std::sort(g.begin(), g.end(), [](auto a, auto b) { return a->rpm < b->rpm; });
-      std::vector<double> rpm, m;
-      for (auto* r : g) {
-        rpm.push_back(r->rpm);
-        m.push_back(r->weightedLaceyBulk);
-      }
-      const double rho = spearman(rpm, m);
-      const bool thisOk = rho <= -0.5 && m.back() < m.front();
-      tested = true;
-      ok = ok && thisOk;
-      ev += "volume ratio " + fmt(g.front()->volumeRatio, "%.3g") + ": Spearman(rpm, M) = " +
-            fmt(rho, "%.2f") + ", M from " + fmt(m.front(), "%.3f") + " (" +
-            fmt(rpm.front()) + " rpm) to " + fmt(m.back(), "%.3f") + " (" + fmt(rpm.back()) +
-            " rpm); ";
-    }
-    ev += "rule: Spearman <= -0.5 and M(fastest) < M(slowest), >= 3 rolling/cascading runs";
-    out.push_back(verdict("Rolling and cascading regimes: the degree of segregation decreases "
-                          "with increasing rotational speed.",
-                          tested, ok, ev));
-  }
-  {  // 2, 3
-    const RunSummary* r80 = find(runs, 80, 1);
-    const bool t80 = r80 && !std::isnan(r80->radialSegregation);
-    out.push_back(verdict(
-        "Reverse segregation (small beads at the periphery) at 80 rpm, volume ratio 1.", t80,
-        t80 && r80->radialSegregation < 0,
-        t80 ? "radial segregation index " + fmt(r80->radialSegregation, "%.3f") +
-                  " (rule: < 0 means small beads outside)"
-            : "no 80 rpm run at volume ratio 1"));
-    const RunSummary* r56 = find(runs, 56, 1);
-    const bool t56 = r56 && !std::isnan(r56->radialSegregation);
-    out.push_back(verdict(
-        "No reverse segregation at 56 rpm, volume ratio 1 (small beads stay in the core).", t56,
-        t56 && r56->radialSegregation > 0,
-        t56 ? "radial segregation index " + fmt(r56->radialSegregation, "%.3f") +
-                  " (rule: > 0 means a small core)"
-            : "no 56 rpm run at volume ratio 1"));
-  }
-  {  // 4, 5
-    bool tested4 = false, ok4 = true, tested5 = false, ok5 = true;
-    std::string ev4, ev5;
-    for (auto& [key, group] : byRpm) {
-      std::vector<const RunSummary*> g;
-      for (auto* r : group)
-        if (!std::isnan(r->weightedLaceyBulk)) g.push_back(r);
-      if (g.size() < 2) continue;
-      std::sort(g.begin(), g.end(), [](auto a, auto b) { return a->volumeRatio < b->volumeRatio; });
-      std::string list;
-      double lo = g.front()->weightedLaceyBulk, hi = lo, sum = 0;
-      bool increasing = true;
-      for (std::size_t i = 0; i < g.size(); ++i) {
-        const double m = g[i]->weightedLaceyBulk;
-        lo = std::min(lo, m);
-        hi = std::max(hi, m);
-        sum += m;
-        if (i > 0 && !(m > g[i - 1]->weightedLaceyBulk)) increasing = false;
-        list += (i ? ", " : "") + std::string("M(") + fmt(g[i]->volumeRatio, "%.3g") + ") = " +
-                fmt(m, "%.3f");
-      }
-      const std::string head = fmt(g.front()->rpm) + " rpm: " + list;
-      if (g.front()->regime == "cataracting") {
-        tested4 = true;
-        ok4 = ok4 && increasing;
-        ev4 += head + "; ";
-      } else if (flowing(*g.front())) {
-        const double rel = (hi - lo) / (sum / g.size());
-        tested5 = true;
-        ok5 = ok5 && rel <= 0.25;
-        ev5 += head + " (range/mean " + fmt(rel, "%.2f") + "); ";
-      }
-    }
-    out.push_back(verdict(
-        "Cataracting regime: the degree of segregation decreases with decreasing volume ratio.",
-        tested4, ok4, ev4 + "rule: M strictly increasing with the volume ratio at each rpm"));
-    out.push_back(verdict(
-        "Rolling and cascading regimes: the volume ratio has little influence on segregation.",
-        tested5, ok5, ev5 + "rule: range of M over the volume ratios <= 25% of its mean"));
-  }
-  {  // 6
-    double sumC = 0, sumF = 0;
-    int nC = 0, nF = 0;
-    for (const auto& r : runs) {
-      if (std::isnan(r.steadyStateRevolutions)) continue;
-      if (r.regime == "cataracting") {
-        sumC += r.steadyStateRevolutions;
-        ++nC;
-      } else if (flowing(r)) {
-        sumF += r.steadyStateRevolutions;
-        ++nF;
-      }
-    }
-    const bool tested = nC > 0 && nF > 0;
-    out.push_back(verdict(
-        "The steady segregation state takes longer to reach in the cataracting regime.", tested,
-        tested && sumC / nC > sumF / nF,
-        tested ? "mean steady-state revolutions: cataracting " + fmt(sumC / nC, "%.2f") + " (" +
-                     std::to_string(nC) + " runs), rolling/cascading " +
-                     fmt(sumF / nF, "%.2f") + " (" + std::to_string(nF) + " runs)"
-               : "needs runs in both groups with a steady state"));
-  }
-  return out;
+NoiseFloor measuredNoiseFloor() {
+  // Pooled sd between the 3 replicates of each of the 21 cases of studies/reduced.yaml (15 mm
+  // drum, 2.5 revolutions; paper_comparison.md of `make`, 2026-12-16, 63 runs). The same drum
+  // and beads as studies/ci.yaml; another drum has its own noise: give it replicates.
+  return {0.0066, 0.0159, 0.504, "studies/reduced.yaml (3 replicates of 21 cases)"};
 }
 
-void writePaperComparison(std::ostream& out, std::span<const RunSummary> runs) {
+namespace {
+
+enum class Outcome { Reproduced, Contradicted, NotResolved };
+
+// sign +1: the paper's effect makes the quantity positive; -1: negative.
+Outcome judge(const Interval& i, int sign) {
+  if (!std::isfinite(i.low) || !std::isfinite(i.high)) return Outcome::NotResolved;
+  if (sign > 0 ? i.low > 0 : i.high < 0) return Outcome::Reproduced;
+  if (sign > 0 ? i.high < 0 : i.low > 0) return Outcome::Contradicted;
+  return Outcome::NotResolved;
+}
+
+// Every group must show the effect; one resolved the other way contradicts the finding.
+Outcome combine(const std::vector<Outcome>& groups) {
+  if (std::find(groups.begin(), groups.end(), Outcome::Contradicted) != groups.end())
+    return Outcome::Contradicted;
+  const bool all = !groups.empty() && std::all_of(groups.begin(), groups.end(), [](Outcome o) {
+    return o == Outcome::Reproduced;
+  });
+  return all ? Outcome::Reproduced : Outcome::NotResolved;
+}
+
+std::string outcomeText(Outcome o) {
+  return o == Outcome::Reproduced ? "reproduced" : o == Outcome::Contradicted ? "contradicted" : "not resolved";
+}
+
+std::string withInterval(const Interval& i, const char* f = "%.3f") {
+  std::string t = fmt(i.value, f);
+  if (std::isfinite(i.low) && std::isfinite(i.high)) {
+    t += " [";
+    t += fmt(i.low, f);
+    t += ", ";
+    t += fmt(i.high, f);
+    t += "]";
+  }
+  return t;
+}
+
+bool flowing(const std::string& regime) { return regime == "rolling" || regime == "cascading"; }
+
+double mOf(const RunSummary& r) { return r.weightedLaceyBulkGridMean; }
+
+// The measured regimes of every run at one speed: "rolling 6/9, cascading 3/9".
+std::string regimeVotes(const std::vector<CaseSummary>& cases, double rpm, std::string& majority, double& froude) {
+  std::map<std::string, int> votes;
+  int n = 0;
+  for (const auto& c : cases)
+    if (same(c.rpm, rpm))
+      for (const RunSummary* r : c.runs) ++votes[r->regime], ++n, froude = c.froude;
+  std::vector<std::pair<int, std::string>> order;
+  for (const auto& [name, k] : votes) order.emplace_back(-k, name);
+  std::sort(order.begin(), order.end());
+  std::string t;
+  for (const auto& [k, name] : order) t += (t.empty() ? "" : ", ") + name + " " + std::to_string(-k) + "/" + std::to_string(n);
+  majority = order.empty() ? "" : order.front().second;
+  return t;
+}
+
+
+// Why a regime group is empty: what each speed measured.
+std::string measuredRegimes(const std::vector<CaseSummary>& cases) {
+  std::vector<double> rpms;
+  for (const auto& c : cases)
+    if (std::none_of(rpms.begin(), rpms.end(), [&](double r) { return same(r, c.rpm); })) rpms.push_back(c.rpm);
+  std::sort(rpms.begin(), rpms.end());
+  std::string t = "measured regimes: ";
+  for (double rpm : rpms) {
+    std::string majority;
+    double froude = 0;
+    t += (t.back() == ' ' ? "" : "; ") + fmt(rpm) + " rpm " + regimeVotes(cases, rpm, majority, froude);
+  }
+  return t;
+}
+
+// How the findings are judged: from the replicates' own spread, or, with one run per case,
+// with the noise floor's sigma as the known sd of one run.
+struct Judge {
+  std::vector<CaseSummary> cases;
+  bool single = false;
+  NoiseFloor floor;
+
+  Interval mean(const std::vector<double>& v, double sigma) const {
+    return single ? meanIntervalKnownSigma(v, sigma) : meanInterval(v);
+  }
+  Interval difference(const std::vector<double>& a, const std::vector<double>& b, double sigma,
+                      double level = 0.95) const {
+    return single ? differenceIntervalKnownSigma(a, b, sigma, level) : differenceInterval(a, b, level);
+  }
+  Interval slope(const std::vector<double>& x, const std::vector<double>& y, double sigma) const {
+    return single ? slopeIntervalKnownSigma(x, y, sigma) : slopeInterval(x, y);
+  }
+  Finding finding(std::string claim, bool tested, Outcome o, std::string evidence) const {
+    std::string verdict = !tested ? "not tested" : outcomeText(o);
+    if (tested && single && o == Outcome::NotResolved) verdict += " (1 replicate)";
+    if (tested) evidence += single ? "; one run per case: 95 % normal intervals with the bed-to-bed sd measured in " +
+                                         floor.source
+                                   : "; 95 % t intervals over the replicates";
+    return {std::move(claim), std::move(verdict), std::move(evidence)};
+  }
+  const CaseSummary* find(double rpm, double ratio) const {
+    for (const auto& c : cases)
+      if (same(c.rpm, rpm) && same(c.volumeRatio, ratio)) return &c;
+    return nullptr;
+  }
+  // Cases grouped by volume ratio (by rpm when byRpm), keys rounded against float noise.
+  std::map<long long, std::vector<const CaseSummary*>> groups(bool byRpm) const {
+    std::map<long long, std::vector<const CaseSummary*>> g;
+    for (const auto& c : cases) g[std::llround((byRpm ? c.rpm : c.volumeRatio) * 1e6)].push_back(&c);
+    return g;
+  }
+};
+
+double largestGridSpread(const std::vector<const CaseSummary*>& cases) {
+  double s = 0;
+  for (auto* c : cases)
+    for (const RunSummary* r : c->runs)
+      if (std::isfinite(r->weightedLaceyBulkGridSpread)) s = std::max(s, r->weightedLaceyBulkGridSpread);
+  return s;
+}
+
+std::string gridNote(const std::vector<const CaseSummary*>& cases) {
+  return "largest spread of M over the grid offsets in these runs " + fmt(largestGridSpread(cases), "%.3f");
+}
+
+Finding findingSpeedTrend(const Judge& j) {
+  std::vector<Outcome> outcomes;
+  std::vector<const CaseSummary*> used;
+  std::string ev;
+  for (auto& [key, group] : j.groups(false)) {
+    std::vector<const CaseSummary*> g;
+    for (auto* c : group)
+      if (flowing(c->regime)) g.push_back(c);
+    if (g.size() < 3) continue;
+    std::sort(g.begin(), g.end(), [](auto a, auto b) { return a->rpm < b->rpm; });
+    std::vector<double> x, y;
+    for (auto* c : g)
+      for (const RunSummary* r : c->runs) {
+        x.push_back(std::log(c->rpm));
+        y.push_back(mOf(*r));
+      }
+    const Interval s = j.slope(x, y, j.floor.weightedLacey);
+    outcomes.push_back(judge(s, -1));
+    used.insert(used.end(), g.begin(), g.end());
+    ev += "volume ratio " + fmt(g.front()->volumeRatio, "%.3g") + ": dM/d ln(rpm) = " + withInterval(s, "%.4f") +
+          " over " + std::to_string(x.size()) + " runs at " + fmt(g.front()->rpm) + "-" + fmt(g.back()->rpm) +
+          " rpm (M " + withInterval(g.front()->operator[]("weighted_lacey_bulk_grid_mean")) + " to " +
+          withInterval(g.back()->operator[]("weighted_lacey_bulk_grid_mean")) + "); ";
+  }
+  if (outcomes.empty()) ev += "no volume ratio has 3 rolling/cascading speeds; " + measuredRegimes(j.cases) + "; ";
+  ev += "rule: slope < 0 resolved at every volume ratio with >= 3 rolling/cascading speeds";
+  if (!used.empty()) ev += "; " + gridNote(used);
+  return j.finding("Rolling and cascading regimes: the degree of segregation decreases with increasing rotational speed.",
+                   !outcomes.empty(), combine(outcomes), ev);
+}
+
+Finding findingRadialSign(const Judge& j, double rpm, int sign, const std::string& claim) {
+  const CaseSummary* c = j.find(rpm, 1);
+  const bool tested = c && c->operator[]("radial_segregation").n > 0;
+  if (!tested) return j.finding(claim, false, Outcome::NotResolved, "no " + fmt(rpm) + " rpm run at volume ratio 1");
+  const Interval i = j.mean(c->values("radial_segregation"), j.floor.radialSegregation);
+  return j.finding(claim, true, judge(i, sign),
+                   "radial core index " + withInterval(i) + " over " + std::to_string(i.n) + " runs (rule: " +
+                       (sign < 0 ? "< 0, small beads outside" : "> 0, a small core") + ", resolved)");
+}
+
+Finding findingCataractingRatio(const Judge& j) {
+  std::vector<Outcome> outcomes;
+  std::vector<const CaseSummary*> used;
+  std::string ev;
+  for (auto& [key, group] : j.groups(true)) {
+    std::vector<const CaseSummary*> g;
+    for (auto* c : group)
+      if (c->regime == "cataracting") g.push_back(c);
+    if (g.size() < 2) continue;
+    std::sort(g.begin(), g.end(), [](auto a, auto b) { return a->volumeRatio < b->volumeRatio; });
+    std::vector<double> x, y;
+    std::string list;
+    for (auto* c : g) {
+      for (const RunSummary* r : c->runs) {
+        x.push_back(c->volumeRatio);
+        y.push_back(mOf(*r));
+      }
+      list += (list.empty() ? "" : ", ") + std::string("M(") + fmt(c->volumeRatio, "%.3g") +
+              ") = " + withInterval(c->operator[]("weighted_lacey_bulk_grid_mean"));
+    }
+    const Interval s = j.slope(x, y, j.floor.weightedLacey);
+    outcomes.push_back(judge(s, +1));
+    used.insert(used.end(), g.begin(), g.end());
+    ev += fmt(g.front()->rpm) + " rpm: " + list + ", dM/d(ratio) = " + withInterval(s, "%.4f") + "; ";
+  }
+  if (outcomes.empty()) ev += "no speed has 2 cataracting volume ratios; " + measuredRegimes(j.cases) + "; ";
+  ev += "rule: slope > 0 resolved at every cataracting speed with >= 2 volume ratios";
+  if (!used.empty()) ev += "; " + gridNote(used);
+  return j.finding("Cataracting regime: the degree of segregation decreases with decreasing volume ratio.",
+                   !outcomes.empty(), combine(outcomes), ev);
+}
+
+// Equivalence (two one-sided tests at 5 %): the 90 % interval of the difference inside the margin.
+Outcome equivalence(const Interval& d90, double margin) {
+  if (!std::isfinite(d90.low) || !std::isfinite(d90.high)) return Outcome::NotResolved;
+  if (d90.low > -margin && d90.high < margin) return Outcome::Reproduced;
+  if (d90.low > margin || d90.high < -margin) return Outcome::Contradicted;
+  return Outcome::NotResolved;
+}
+
+Finding findingFlowingRatio(const Judge& j) {
+  std::vector<Outcome> outcomes;
+  std::vector<const CaseSummary*> used;
+  std::string ev;
+  for (auto& [key, group] : j.groups(true)) {
+    std::vector<const CaseSummary*> g;
+    for (auto* c : group)
+      if (flowing(c->regime)) g.push_back(c);
+    if (g.size() < 2) continue;
+    std::sort(g.begin(), g.end(), [](auto a, auto b) { return a->volumeRatio < b->volumeRatio; });
+    double sum = 0;
+    int n = 0;
+    for (auto* c : g)
+      for (const RunSummary* r : c->runs)
+        if (std::isfinite(mOf(*r))) sum += mOf(*r), ++n;
+    const double margin = 0.25 * sum / std::max(n, 1);
+    const Interval d = j.difference(g.back()->values("weighted_lacey_bulk_grid_mean"),
+                                    g.front()->values("weighted_lacey_bulk_grid_mean"), j.floor.weightedLacey, 0.90);
+    outcomes.push_back(equivalence(d, margin));
+    used.insert(used.end(), g.begin(), g.end());
+    ev += fmt(g.front()->rpm) + " rpm: M(" + fmt(g.back()->volumeRatio, "%.3g") + ") - M(" +
+          fmt(g.front()->volumeRatio, "%.3g") + ") = " + withInterval(d, "%.4f") + " (90 %), margin +/- " +
+          fmt(margin, "%.4f") + "; ";
+  }
+  if (outcomes.empty()) ev += "no speed has 2 rolling/cascading volume ratios; " + measuredRegimes(j.cases) + "; ";
+  ev += "rule: equivalence, the 90 % interval of the difference inside +/- 25 % of the speed's mean M "
+        "(two one-sided tests at 5 %), contradicted when wholly outside";
+  if (!used.empty()) ev += "; " + gridNote(used);
+  return j.finding("Rolling and cascading regimes: the volume ratio has little influence on segregation.",
+                   !outcomes.empty(), combine(outcomes), ev);
+}
+
+struct SteadyGroup {
+  std::vector<double> revolutions, seconds;
+  std::vector<std::string> without;  // runs with no steady state
+  int runs = 0;
+};
+
+std::string steadyGroupText(const std::string& name, const SteadyGroup& g) {
+  double sec = 0;
+  for (double s : g.seconds) sec += s;
+  Interval rev = meanInterval(g.revolutions);
+  return name + " " + fmt(rev.value, "%.2f") + " rev (" + fmt(g.seconds.empty() ? kNaNReport : sec / g.seconds.size(), "%.2f") +
+         " s) mean of " + std::to_string(g.revolutions.size()) + " of " + std::to_string(g.runs) + " runs";
+}
+
+Finding findingSteadyState(const Judge& j) {
+  SteadyGroup cat, flow;
+  for (const auto& c : j.cases) {
+    SteadyGroup* g = c.regime == "cataracting" ? &cat : flowing(c.regime) ? &flow : nullptr;
+    if (!g) continue;
+    for (const RunSummary* r : c.runs) {
+      ++g->runs;
+      if (std::isfinite(r->steadyStateRevolutions)) {
+        g->revolutions.push_back(r->steadyStateRevolutions);
+        g->seconds.push_back(r->steadyStateTime_s);
+      } else {
+        g->without.push_back(r->run + " (none within " + fmt(r->runRevolutions, "%.3g") + " rev = " +
+                             fmt(r->runTime_s, "%.3g") + " s)");
+      }
+    }
+  }
+  const std::string claim = "The steady segregation state takes longer to reach in the cataracting regime.";
+  if (cat.runs == 0 || flow.runs == 0)
+    return j.finding(claim, false, Outcome::NotResolved,
+                     "needs runs measured cataracting and runs measured rolling/cascading; " + measuredRegimes(j.cases));
+  const Interval d = j.difference(cat.revolutions, flow.revolutions, j.floor.steadyStateRevolutions);
+  Outcome o = judge(d, +1);
+  const std::size_t missing = cat.without.size() + flow.without.size();
+  if (o == Outcome::Reproduced && missing > 0) o = Outcome::NotResolved;  // "reach" is part of the claim
+  std::string ev = steadyGroupText("cataracting", cat) + ", " + steadyGroupText("rolling/cascading", flow) +
+                   "; difference " + withInterval(d, "%.2f") + " rev";
+  if (missing > 0) {
+    ev += "; without a steady state:";
+    for (const auto* g : {&cat, &flow})
+      for (const auto& w : g->without) ev += " " + w + ";";
+    ev.pop_back();
+  }
+  ev += "; rule: difference > 0 resolved and every run reaches a steady state";
+  return j.finding(claim, true, o, ev);
+}
+
+Judge judgeFor(std::span<const RunSummary> runs, const NoiseFloor& floor) {
+  Judge j;
+  j.cases = summariseCases(runs);
+  j.floor = floor;
+  std::size_t most = 0;
+  for (const auto& c : j.cases) most = std::max(most, c.runs.size());
+  j.single = most <= 1;
+  return j;
+}
+
+}  // namespace
+
+std::vector<Finding> paperFindings(std::span<const RunSummary> runs, const NoiseFloor& floor) {
+  const Judge j = judgeFor(runs, floor);
+  return {findingSpeedTrend(j),
+          findingRadialSign(j, 80, -1, "Reverse segregation (small beads at the periphery) at 80 rpm, volume ratio 1."),
+          findingRadialSign(j, 56, +1, "No reverse segregation at 56 rpm, volume ratio 1 (small beads stay in the core)."),
+          findingCataractingRatio(j), findingFlowingRatio(j), findingSteadyState(j)};
+}
+
+namespace {
+
+std::string caseValue(const CaseSummary* c, const std::string& q, const char* f) {
+  if (!c) return "no run";
+  const Interval& i = c->operator[](q);
+  return withInterval(i, f) + " (" + std::to_string(i.n) + (i.n == 1 ? " run)" : " runs)");
+}
+
+}  // namespace
+
+void writePaperComparison(std::ostream& out, std::span<const RunSummary> runs, const NoiseFloor& floor) {
+  const Judge j = judgeFor(runs, floor);
   out << "# Comparison with the paper\n\n"
-      << "M is the weighted Lacey index of eq. 8 (with its square): the weighted standard "
-         "deviation of the cell small-particle fraction, 0 = perfectly mixed. Volume ratio is "
-         "small : big.\n\n";
-  out << "## Numbers the paper gives\n\n"
-      << "| quantity | ours | paper (simulation) | paper (experiment) |\n"
-      << "|---|---|---|---|\n";
-  const RunSummary* r2 = find(runs, 2, 1);
-  out << "| dynamic repose angle, 2 rpm, ratio 1 (deg) | "
-      << (r2 ? fmt(r2->reposeAngle_deg, "%.1f") + " +/- " + fmt(r2->reposeSpread_deg, "%.1f")
-             : std::string("no run"))
+      << "M is the weighted Lacey index of eq. 8 (with its square): the weighted standard deviation of the cell "
+         "small-particle fraction, 0 = perfectly mixed, averaged over the grid offsets of analysis.grid_offsets. "
+         "Volume ratio is small : big. Numbers are case means with their 95 % interval in brackets (cases.csv).\n\n";
+  out << "## Numbers the paper gives\n\n| quantity | ours | paper (simulation) | paper (experiment) |\n|---|---|---|---|\n";
+  const CaseSummary* c2 = j.find(2, 1);
+  out << "| dynamic repose angle, 2 rpm, ratio 1 (deg) | " << caseValue(c2, "repose_angle_deg", "%.1f")
       << " | 33.5 | 34.5 |\n";
-  out << "| sun-pattern petals, 2 rpm, ratio 1 | "
-      << (r2 ? std::to_string(r2->petals) : std::string("no run")) << " | 7 | 7 |\n";
+  out << "| sun-pattern petals, 2 rpm, ratio 1 | " << caseValue(c2, "petals", "%.1f") << " | 7 | 7 |\n";
+  out << "| radial segregation index, 80 rpm, ratio 1 (< 0: reverse) | "
+      << caseValue(j.find(80, 1), "radial_segregation", "%.3f") << " | reverse | reverse |\n\n";
+  out << "## Flow regime, measured from the frames\n\n"
+      << "Each run's regime from its own frames (regime_measure.h: beads in free flight, frames with the bed at rest, "
+         "the bend of the free surface, beads carried over the top), beside the paper's classification.\n\n"
+      << "| paper rpm | Froude | ours (runs) | paper | agree |\n|---|---|---|---|---|\n";
   const struct {
     double rpm;
     const char* regime;
-  } paperRegimes[] = {{2, "slumping"},    {4, "rolling"},      {8, "cascading"},
-                      {16, "cascading"},  {32, "cascading"},   {56, "cataracting"},
-                      {80, "cataracting"}};
+  } paperRegimes[] = {{2, "slumping"}, {4, "rolling"}, {8, "cascading"}, {16, "cascading"},
+                      {32, "cascading"}, {56, "cataracting"}, {80, "cataracting"}};
   for (const auto& pr : paperRegimes) {
-    const RunSummary* any = nullptr;
-    for (const auto& r : runs)
-      if (same(r.rpm, pr.rpm)) any = &r;
-    out << "| flow regime, " << fmt(pr.rpm) << " rpm | "
-        << (any ? any->regime + " (Fr = " + fmt(any->froude, "%.3g") + ")" : std::string("no run"))
-        << " | " << pr.regime << " | " << pr.regime << " |\n";
+    std::string majority;
+    double froude = kNaNReport;
+    const std::string votes = regimeVotes(j.cases, pr.rpm, majority, froude);
+    if (votes.empty()) continue;
+    out << "| " << fmt(pr.rpm) << " | " << fmt(froude, "%.3g") << " | " << votes << " | " << pr.regime << " | "
+        << (majority == pr.regime ? "yes" : "no") << " |\n";
   }
-  const RunSummary* r80 = find(runs, 80, 1);
-  out << "| radial segregation index, 80 rpm, ratio 1 (< 0: reverse) | "
-      << (r80 ? fmt(r80->radialSegregation, "%.3f") : std::string("no run"))
-      << " | reverse | reverse |\n\n";
+  out << "\n## Bed-to-bed noise\n\n";
+  if (j.single) {
+    out << "One run per case: the intervals below use the standard deviation of one run measured in " << floor.source
+        << ": M " << fmt(floor.weightedLacey, "%.4f") << ", radial index " << fmt(floor.radialSegregation, "%.4f")
+        << ", steady state " << fmt(floor.steadyStateRevolutions, "%.3f") << " rev.\n\n";
+  } else {
+    out << "Pooled standard deviation between the replicates of a case: M "
+        << fmt(pooledSd(j.cases, "weighted_lacey_bulk_grid_mean"), "%.4f") << ", radial index "
+        << fmt(pooledSd(j.cases, "radial_segregation"), "%.4f") << ", steady state "
+        << fmt(pooledSd(j.cases, "steady_state_revolutions"), "%.3f") << " rev, repose angle "
+        << fmt(pooledSd(j.cases, "repose_angle_deg"), "%.2f") << " deg.\n\n";
+  }
   out << "## The paper's findings\n\n| finding | verdict | evidence |\n|---|---|---|\n";
-  for (const Finding& f : paperFindings(runs))
+  for (const Finding& f : paperFindings(runs, floor))
     out << "| " << f.claim << " | " << f.verdict << " | " << f.evidence << " |\n";
 }
 

@@ -22,7 +22,8 @@ struct RunSummary {
   std::string regime;
   double airborneFraction = 0;        // mean share of beads in free flight, steady frames
   double restFraction = 0;            // share of steady frames with the bed at rest in the drum
-  double surfaceBend_deg = 0;         // mean bend of the free surface (flat = 0)
+  double surfaceBend_deg = 0;         // bend of the mean free surface: spread of the slopes of
+                                      // its thirds (flat = 0)
   double carriedFraction = 0;         // mean share of beads carried over the top by the wall
   double reposeAngle_deg = 0;         // steady-state mean dynamic angle of repose
   double reposeSpread_deg = 0;        // its standard deviation over the steady-state frames
@@ -50,25 +51,49 @@ void writeSummaryCsv(std::ostream& out, std::span<const RunSummary> runs);  // h
 // One of the paper's findings, judged from our runs.
 struct Finding {
   std::string claim;     // the paper's statement
-  std::string verdict;   // "reproduced", "not reproduced" or "not tested" (runs missing)
-  std::string evidence;  // the numbers and the rule used
+  // "reproduced": the paper's effect is resolved (its interval excludes no effect);
+  // "contradicted": the opposite effect is resolved; "not resolved": neither, and
+  // "not resolved (1 replicate)" when one run per case and the effect is inside the noise
+  // floor; "not tested": the runs it needs are missing.
+  std::string verdict;
+  std::string evidence;  // the numbers, their intervals and the rule used
 };
 
-// The paper's qualitative findings, each judged by a stated rule (see report.cpp):
-//  1. rolling and cascading: M falls with increasing rpm (per volume ratio, Spearman rank
-//     correlation of M with rpm <= -0.5 and M at the fastest speed below M at the slowest);
-//  2. reverse segregation at 80 rpm, volume ratio 1 (radialSegregation < 0);
-//  3. no reverse segregation at 56 rpm, volume ratio 1 (radialSegregation > 0);
-//  4. cataracting: M falls with decreasing volume ratio (per rpm, M strictly increasing with
-//     the volume ratio);
-//  5. rolling and cascading: the volume ratio has little influence (per rpm, the range of M
-//     over the volume ratios <= 25% of their mean);
-//  6. the steady state takes longer in the cataracting regime (mean steady-state revolutions of
-//     cataracting runs above that of rolling and cascading runs).
-std::vector<Finding> paperFindings(std::span<const RunSummary> runs);
+// The bed-to-bed standard deviation of one run's steady-state numbers (independently filled
+// beds, same case), used as the known sigma of a single run when a study has one replicate
+// per case. Pooled over the cases of a study with replicates (pooledSd in cases.h).
+struct NoiseFloor {
+  double weightedLacey = 0;           // grid-averaged bulk M
+  double radialSegregation = 0;
+  double steadyStateRevolutions = 0;
+  std::string source;                 // where it was measured
+};
+NoiseFloor measuredNoiseFloor();      // the values measured from studies/reduced.yaml
 
-// Markdown: a table of our numbers beside the paper's where the paper gives one (repose angle
-// and petals at 2 rpm, regime per speed), then the findings with their verdicts.
-void writePaperComparison(std::ostream& out, std::span<const RunSummary> runs);
+// The paper's qualitative findings, each judged from the case means and their 95 % intervals
+// (t over the replicates; with one replicate per case, normal intervals with the NoiseFloor
+// sigma). M is the grid-averaged bulk index (weightedLaceyBulkGridMean). A case's regime is the
+// measured regime most of its replicates show. Runs are pooled per group, never averaged first.
+//  1. rolling and cascading: M falls with increasing rpm (per volume ratio with >= 3 such
+//     speeds: least-squares slope of M on ln(rpm) < 0);
+//  2. reverse segregation at 80 rpm, volume ratio 1 (mean radial core index < 0);
+//  3. no reverse segregation at 56 rpm, volume ratio 1 (mean radial core index > 0);
+//  4. cataracting: M falls with decreasing volume ratio (per cataracting rpm with >= 2 ratios:
+//     slope of M on the volume ratio > 0);
+//  5. rolling and cascading: the volume ratio has little influence (equivalence, per rpm: the
+//     90 % interval of M(largest ratio) - M(smallest) inside +/- 25 % of the rpm's mean M;
+//     contradicted when it lies wholly outside);
+//  6. the steady state takes longer in the cataracting regime (steady-state revolutions of the
+//     cataracting runs minus those of the rolling/cascading runs > 0; a run without a steady
+//     state is listed, and any makes the finding at best "not resolved").
+// Several groups (ratios, speeds): reproduced when every group is, contradicted when any is.
+std::vector<Finding> paperFindings(std::span<const RunSummary> runs,
+                                   const NoiseFloor& floor = measuredNoiseFloor());
+
+// Markdown: our numbers (case mean and 95 % interval) beside the paper's where the paper gives
+// one (repose angle and petals at 2 rpm, the regime per speed, the 80 rpm radial index), then
+// the findings with their verdicts.
+void writePaperComparison(std::ostream& out, std::span<const RunSummary> runs,
+                          const NoiseFloor& floor = measuredNoiseFloor());
 
 }  // namespace drumseg::analysis

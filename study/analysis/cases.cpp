@@ -1,0 +1,129 @@
+#include "study/analysis/cases.h"
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <stdexcept>
+
+namespace drumseg::analysis {
+namespace {
+
+std::string num(double v) {
+  if (std::isnan(v)) return "nan";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += (c == '"') ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+}  // namespace
+
+const std::vector<Quantity>& caseQuantities() {
+  using R = const RunSummary&;
+  static const std::vector<Quantity> q = {
+      {"airborne_fraction", [](R r) { return r.airborneFraction; }},
+      {"rest_fraction", [](R r) { return r.restFraction; }},
+      {"surface_bend_deg", [](R r) { return r.surfaceBend_deg; }},
+      {"carried_fraction", [](R r) { return r.carriedFraction; }},
+      {"repose_angle_deg", [](R r) { return r.reposeAngle_deg; }},
+      {"repose_spread_deg", [](R r) { return r.reposeSpread_deg; }},
+      {"weighted_lacey_bulk", [](R r) { return r.weightedLaceyBulk; }},
+      {"weighted_lacey_surface", [](R r) { return r.weightedLaceySurface; }},
+      {"weighted_lacey_bulk_grid_mean", [](R r) { return r.weightedLaceyBulkGridMean; }},
+      {"weighted_lacey_bulk_grid_spread", [](R r) { return r.weightedLaceyBulkGridSpread; }},
+      {"weighted_lacey_surface_grid_mean", [](R r) { return r.weightedLaceySurfaceGridMean; }},
+      {"weighted_lacey_surface_grid_spread", [](R r) { return r.weightedLaceySurfaceGridSpread; }},
+      {"lacey_bulk", [](R r) { return r.laceyBulk; }},
+      {"lacey_surface", [](R r) { return r.laceySurface; }},
+      {"petals", [](R r) { return static_cast<double>(r.petals); }, true},
+      {"radial_segregation", [](R r) { return r.radialSegregation; }},
+      {"active_layer_thickness_m", [](R r) { return r.activeLayerThickness_m; }},
+      // Runs without a steady state are NaN here and left out of the mean: n says how many had one.
+      {"steady_state_revolutions", [](R r) { return r.steadyStateRevolutions; }},
+      {"steady_state_time_s", [](R r) { return r.steadyStateTime_s; }},
+  };
+  return q;
+}
+
+const Interval& CaseSummary::operator[](const std::string& quantity) const {
+  const auto& q = caseQuantities();
+  for (std::size_t i = 0; i < q.size(); ++i)
+    if (q[i].name == quantity) return intervals.at(i);
+  throw std::invalid_argument("CaseSummary: unknown quantity '" + quantity + "'");
+}
+
+std::vector<double> CaseSummary::values(const std::string& quantity) const {
+  for (const Quantity& q : caseQuantities())
+    if (q.name == quantity) {
+      std::vector<double> v;
+      for (const RunSummary* r : runs) v.push_back(q.value(*r));
+      return v;
+    }
+  throw std::invalid_argument("CaseSummary: unknown quantity '" + quantity + "'");
+}
+
+std::vector<CaseSummary> summariseCases(std::span<const RunSummary> runs) {
+  std::vector<CaseSummary> cases;
+  std::map<std::string, std::size_t> index;
+  for (const RunSummary& r : runs) {
+    const std::string key = r.caseLabel.empty() ? r.run : r.caseLabel;
+    auto [it, fresh] = index.try_emplace(key, cases.size());
+    if (fresh) {
+      CaseSummary c;
+      c.caseLabel = key;
+      c.rpm = r.rpm;
+      c.volumeRatio = r.volumeRatio;
+      c.froude = r.froude;
+      cases.push_back(std::move(c));
+    }
+    cases[it->second].runs.push_back(&r);
+  }
+  for (CaseSummary& c : cases) {
+    std::map<std::string, int> votes;
+    for (const RunSummary* r : c.runs) ++votes[r->regime];
+    for (const RunSummary* r : c.runs)  // ties: the regime of the earliest replicate
+      if (votes[r->regime] > c.regimeVotes) {
+        c.regime = r->regime;
+        c.regimeVotes = votes[r->regime];
+      }
+    for (const Quantity& q : caseQuantities()) {
+      const std::vector<double> v = c.values(q.name);
+      c.intervals.push_back(q.bootstrap ? bootstrapMeanInterval(v) : meanInterval(v));
+    }
+  }
+  return cases;
+}
+
+double pooledSd(std::span<const CaseSummary> cases, const std::string& quantity) {
+  double ss = 0, df = 0;
+  for (const CaseSummary& c : cases) {
+    const Interval& i = c[quantity];
+    if (i.n < 2) continue;
+    ss += (i.n - 1) * i.sd * i.sd;
+    df += i.n - 1;
+  }
+  return df > 0 ? std::sqrt(ss / df) : std::nan("");
+}
+
+void writeCasesCsv(std::ostream& out, std::span<const CaseSummary> cases) {
+  out << "case,rpm,volume_ratio,froude,regime,regime_votes,runs,quantity,mean,sd,n,ci_low,ci_high,"
+         "interval\n";
+  const auto& q = caseQuantities();
+  for (const CaseSummary& c : cases)
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      const Interval& v = c.intervals[i];
+      out << csvField(c.caseLabel) << ',' << num(c.rpm) << ',' << num(c.volumeRatio) << ','
+          << num(c.froude) << ',' << csvField(c.regime) << ',' << c.regimeVotes << ','
+          << c.runs.size() << ',' << q[i].name << ',' << num(v.value) << ',' << num(v.sd) << ','
+          << v.n << ',' << num(v.low) << ',' << num(v.high) << ','
+          << (q[i].bootstrap ? "bootstrap95" : "t95") << '\n';
+    }
+}
+
+}  // namespace drumseg::analysis

@@ -1,0 +1,197 @@
+// The paper's findings judged from synthetic case tables: each finding reproduced, contradicted
+// and not resolved, with replicates and with one run per case (the noise floor), and the
+// per-case statistics of cases.csv.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "study/analysis/cases.h"
+#include "study/analysis/regime.h"
+#include "study/analysis/report.h"
+
+namespace drumseg::analysis {
+namespace {
+
+const double kRpms[] = {2, 4, 8, 16, 32, 56, 80};
+const double kRatios[] = {1.0, 0.5, 1.0 / 3.0};
+
+std::string paperRegime(double rpm) {
+  return rpm == 2 ? "slumping" : rpm == 4 ? "rolling" : rpm <= 32 ? "cascading" : "cataracting";
+}
+
+// What a study of every case shows, as functions of (rpm, ratio); `noise` is added to M, the
+// radial index and the steady state as -noise, 0, +noise over the three replicates.
+struct Truth {
+  double flowM(double rpm, double ratio) const { return (0.36 - 0.06 * std::log2(rpm)) * (1 + ratioEffect * ratio); }
+  double cataractM(double ratio) const { return cataractSlope > 0 ? 0.02 + cataractSlope * ratio : 0.14 + cataractSlope * ratio; }
+  double ratioEffect = 0.02;   // flowing: relative change of M per unit ratio
+  double cataractSlope = 0.12; // dM / d(ratio) when cataracting
+  double speedSign = -1;       // flowing: M falls (-1) or rises (+1) with rpm
+  double radial80 = -0.3, radial56 = 0.2;
+  double steadyCataracting = 1.8, steadyFlowing = 0.6;
+  double noiseM = 0.005, noiseRadial = 0.01, noiseSteady = 0.05;
+  int replicates = 3;
+};
+
+std::vector<RunSummary> study(const Truth& t) {
+  std::vector<RunSummary> runs;
+  for (double rpm : kRpms)
+    for (double ratio : kRatios)
+      for (int k = 0; k < t.replicates; ++k) {
+        const double d = t.replicates == 1 ? 0 : k - 1;  // -1, 0, +1
+        RunSummary r;
+        r.caseLabel = "paper_rpm=" + std::to_string(rpm) + " volume_ratio=" + std::to_string(ratio);
+        r.run = r.caseLabel + " replicate=" + std::to_string(k + 1);
+        r.replicate = k + 1;
+        r.rpm = rpm;
+        r.volumeRatio = ratio;
+        r.froude = froudeNumber(0.1, rpm);
+        r.regime = paperRegime(rpm);
+        const bool cataracting = r.regime == "cataracting";
+        const double flowingRpm = t.speedSign < 0 ? rpm : 128.0 / rpm;  // mirrored: M rises with rpm
+        const double m = cataracting ? t.cataractM(ratio) : t.flowM(flowingRpm, ratio);
+        r.weightedLaceyBulkGridMean = m + d * t.noiseM;
+        r.weightedLaceyBulk = r.weightedLaceyBulkGridMean;
+        r.weightedLaceyBulkGridSpread = 0.01;
+        r.radialSegregation = (rpm == 80 ? t.radial80 : rpm == 56 ? t.radial56 : 0.5) + d * t.noiseRadial;
+        r.steadyStateRevolutions = (cataracting ? t.steadyCataracting : t.steadyFlowing) + d * t.noiseSteady;
+        r.steadyStateTime_s = r.steadyStateRevolutions * 60 / rpm;
+        r.runRevolutions = 2.5;
+        r.runTime_s = 2.5 * 60 / rpm;
+        r.reposeAngle_deg = 30 + d * 0.5;
+        r.petals = 5 + static_cast<int>(d);
+        runs.push_back(r);
+      }
+  return runs;
+}
+
+const NoiseFloor kTinyFloor{0.001, 0.001, 0.001, "a test"};
+const NoiseFloor kHugeFloor{10, 10, 10, "a test"};
+
+std::vector<std::string> verdicts(const std::vector<RunSummary>& runs, const NoiseFloor& floor = kTinyFloor) {
+  std::vector<std::string> v;
+  for (const Finding& f : paperFindings(runs, floor)) v.push_back(f.verdict);
+  return v;
+}
+
+std::string evidenceOf(const std::vector<RunSummary>& runs, std::size_t finding) {
+  return paperFindings(runs, kTinyFloor).at(finding).evidence;
+}
+
+TEST(Findings, PaperLikeReplicatesReproduceEveryFinding) {
+  const auto runs = study(Truth{});
+  const auto v = verdicts(runs);
+  ASSERT_EQ(v.size(), 6u);
+  for (std::size_t i = 0; i < v.size(); ++i) EXPECT_EQ(v[i], "reproduced") << i << ": " << evidenceOf(runs, i);
+  // The evidence carries the interval and says how it was made.
+  EXPECT_NE(evidenceOf(runs, 1).find("radial core index -0.300 ["), std::string::npos) << evidenceOf(runs, 1);
+  EXPECT_NE(evidenceOf(runs, 1).find("95 % t intervals over the replicates"), std::string::npos);
+}
+
+TEST(Findings, OppositeEffectsAreContradicted) {
+  Truth t;
+  t.speedSign = +1;          // M rises with rpm when rolling/cascading
+  t.radial80 = 0.3;          // a small core at 80 rpm
+  t.radial56 = -0.2;         // reverse at 56 rpm
+  t.cataractSlope = -0.12;   // M rises as the ratio falls when cataracting
+  t.ratioEffect = 1.0;       // M(ratio 1) = 1.5 M(ratio 1/3) when flowing: far outside 25 %
+  t.steadyCataracting = 0.3;
+  t.steadyFlowing = 1.5;
+  const auto runs = study(t);
+  const auto v = verdicts(runs);
+  for (std::size_t i = 0; i < v.size(); ++i) EXPECT_EQ(v[i], "contradicted") << i << ": " << evidenceOf(runs, i);
+}
+
+TEST(Findings, EffectsInsideTheReplicateNoiseAreNotResolved) {
+  Truth t;
+  t.noiseM = 0.3;
+  t.noiseRadial = 0.5;
+  t.noiseSteady = 5.0;  // the 54 runs pooled per regime group resolve less than this
+  const auto runs = study(t);
+  const auto v = verdicts(runs);
+  for (std::size_t i = 0; i < v.size(); ++i) EXPECT_EQ(v[i], "not resolved") << i << ": " << evidenceOf(runs, i);
+}
+
+TEST(Findings, OneReplicateIsJudgedWithTheNoiseFloor) {
+  Truth t;
+  t.replicates = 1;
+  const auto runs = study(t);
+  for (const auto& v : verdicts(runs, kTinyFloor)) EXPECT_EQ(v, "reproduced");
+  for (const auto& v : verdicts(runs, kHugeFloor)) EXPECT_EQ(v, "not resolved (1 replicate)");
+  const Finding f = paperFindings(runs, kTinyFloor).at(1);
+  // 1.96 sigma around the single value.
+  EXPECT_NE(f.evidence.find("radial core index -0.300 [-0.302, -0.298] over 1 runs"), std::string::npos) << f.evidence;
+  EXPECT_NE(f.evidence.find("bed-to-bed sd measured in a test"), std::string::npos) << f.evidence;
+  t.radial80 = 0.3;
+  EXPECT_EQ(verdicts(study(t), kTinyFloor).at(1), "contradicted");
+}
+
+TEST(Findings, RunsWithoutASteadyStateAreListedAndBlockReproduced) {
+  auto runs = study(Truth{});
+  for (auto& r : runs)
+    if (r.rpm == 80 && r.replicate == 2) r.steadyStateRevolutions = r.steadyStateTime_s = std::nan("");
+  const Finding f = paperFindings(runs, kTinyFloor).at(5);
+  EXPECT_EQ(f.verdict, "not resolved");
+  EXPECT_NE(f.evidence.find("none within 2.5 rev = 1.88 s"), std::string::npos) << f.evidence;
+  EXPECT_NE(f.evidence.find("cataracting 1.80 rev"), std::string::npos) << f.evidence;
+  EXPECT_NE(f.evidence.find("mean of 15 of 18 runs"), std::string::npos) << f.evidence;
+}
+
+TEST(Findings, MissingRunsAreNotTested) {
+  auto runs = study(Truth{});
+  runs.erase(std::remove_if(runs.begin(), runs.end(), [](const RunSummary& r) { return r.rpm != 2; }), runs.end());
+  for (const auto& v : verdicts(runs)) EXPECT_EQ(v, "not tested");
+  // A regime group that is empty says what the speeds measured instead.
+  const std::string ev = paperFindings(runs, kTinyFloor).at(3).evidence;
+  EXPECT_NE(ev.find("no speed has 2 cataracting volume ratios; measured regimes: 2 rpm slumping 9/9;"),
+            std::string::npos) << ev;
+}
+
+TEST(Findings, ComparisonShowsIntervalsAndTheMeasuredRegimeBesideThePapers) {
+  auto runs = study(Truth{});
+  for (auto& r : runs)
+    if (r.rpm == 2 && r.replicate == 3) r.regime = "rolling";
+  std::ostringstream md;
+  writePaperComparison(md, runs, kTinyFloor);
+  const std::string s = md.str();
+  // Repose angles 29.5, 30, 30.5 at 2 rpm ratio 1: 30.0 +/- 4.30265 * 0.5 / sqrt 3.
+  EXPECT_NE(s.find("| dynamic repose angle, 2 rpm, ratio 1 (deg) | 30.0 [28.8, 31.2] (3 runs) | 33.5 | 34.5 |"),
+            std::string::npos) << s;
+  EXPECT_NE(s.find("| 2 | 0.000447 | slumping 6/9, rolling 3/9 | slumping | yes |"), std::string::npos) << s;
+  EXPECT_NE(s.find("| 56 | 0.351 | cataracting 9/9 | cataracting | yes |"), std::string::npos) << s;
+  EXPECT_NE(s.find("Pooled standard deviation between the replicates of a case: M 0.0050"), std::string::npos) << s;
+}
+
+TEST(Cases, ReplicatesAreGroupedWithTheirMeanAndInterval) {
+  const auto runs = study(Truth{});
+  const auto cases = summariseCases(runs);
+  ASSERT_EQ(cases.size(), 21u);
+  const CaseSummary& c = cases.front();  // 2 rpm, ratio 1
+  EXPECT_EQ(c.runs.size(), 3u);
+  EXPECT_EQ(c.regime, "slumping");
+  EXPECT_EQ(c.regimeVotes, 3);
+  const Interval& a = c["repose_angle_deg"];
+  EXPECT_DOUBLE_EQ(a.value, 30.0);
+  EXPECT_NEAR(a.high - a.value, 4.30265273 * 0.5 / std::sqrt(3.0), 1e-7);
+  const Interval& p = c["petals"];  // 4, 5, 6: bootstrap of the mean
+  EXPECT_DOUBLE_EQ(p.value, 5.0);
+  EXPECT_GE(p.low, 4.0);
+  EXPECT_LE(p.high, 6.0);
+  EXPECT_NEAR(pooledSd(cases, "weighted_lacey_bulk_grid_mean"), 0.005, 1e-12);
+  EXPECT_THROW(c["no_such"], std::invalid_argument);
+  std::ostringstream csv;
+  writeCasesCsv(csv, cases);
+  const std::string text = csv.str();
+  EXPECT_EQ(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')),
+            1 + cases.size() * caseQuantities().size());
+  EXPECT_NE(text.find(",petals,5,1,3,"), std::string::npos);
+  EXPECT_NE(text.find(",bootstrap95\n"), std::string::npos);
+  EXPECT_NE(text.find(",repose_angle_deg,30,0.5,3,28.7"), std::string::npos) << text.substr(0, 600);
+}
+
+}  // namespace
+}  // namespace drumseg::analysis
