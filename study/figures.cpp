@@ -8,6 +8,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "render/animation.h"
@@ -17,6 +18,7 @@
 #include "render/gallery.h"
 #include "render/image_io.h"
 #include "render/snapshot.h"
+#include "study/analysis/cases.h"
 #include "study/analysis/report.h"
 #include "study/analyze.h"
 #include "study/imaging/validation.h"
@@ -103,6 +105,55 @@ std::map<std::string, RunState> runStates(const StudySpec& study, const fs::path
   return states;
 }
 
+// "mean +/- half-width of the 95 % interval" (the bare mean for one run).
+std::string meanAndInterval(const an::Interval& i, const char* f, double scale = 1.0) {
+  if (i.n == 0) return "-";
+  std::string t = fmt(scale * i.value, f);
+  if (std::isfinite(i.low) && std::isfinite(i.high)) t += " +/- " + fmt(scale * 0.5 * (i.high - i.low), f);
+  return t;
+}
+
+// index.html's run table: one row per case, the replicates' mean and 95 % interval.
+render::SummaryTable caseTable(const StudySpec& study, const std::vector<an::CaseSummary>& cases,
+                               const std::vector<const RunEntry*>& done, const std::vector<RunEntry>& runs) {
+  render::SummaryTable table;
+  table.caption = "Cases of study " + study.name +
+                  ": mean +/- half-width of the 95 % interval over the replicates (cases.csv; "
+                  "each run in summary.csv)";
+  table.header = {"speed (rpm)", "volume ratio", "runs", "beads", "bed fill / packing", "Froude",
+                  "regime (runs)", "repose angle (deg)", "M bulk", "M surface", "M grid spread",
+                  "petals", "radial core index", "active layer (mm)", "steady from (rev)"};
+  for (const auto& c : cases) {
+    double beads = 0, fill = 0, packing = 0, gridSpread = 0;
+    int n = 0;
+    for (auto* e : done)
+      if (e->spec->caseLabel == c.caseLabel) {
+        beads += static_cast<double>(e->a.particles);
+        fill += e->a.fillFraction;
+        packing += e->a.packingFraction;
+        gridSpread = std::max(gridSpread, e->a.summary.weightedLaceyBulkGridSpread);
+        ++n;
+      }
+    const an::Interval& steady = c["steady_state_revolutions"];
+    table.rows.push_back(
+        {fmt(c.rpm, "%g"), ratioText(c.volumeRatio), std::to_string(c.runs.size()), fmt(beads / n, "%.0f"),
+         fmt(fill / n, "%.3f") + " / " + fmt(packing / n, "%.3f"), fmt(c.froude),
+         c.regime + " (" + std::to_string(c.regimeVotes) + "/" + std::to_string(c.runs.size()) + ")",
+         meanAndInterval(c["repose_angle_deg"], "%.1f"), meanAndInterval(c["weighted_lacey_bulk_grid_mean"], "%.3f"),
+         meanAndInterval(c["weighted_lacey_surface_grid_mean"], "%.3f"), fmt(gridSpread, "%.3f"),
+         meanAndInterval(c["petals"], "%.1f"), meanAndInterval(c["radial_segregation"], "%.2f"),
+         meanAndInterval(c["active_layer_thickness_m"], "%.1f", 1000.0),
+         meanAndInterval(steady, "%.2f") + (steady.n < static_cast<int>(c.runs.size())
+                                               ? " (" + std::to_string(c.runs.size() - steady.n) + " without)"
+                                               : "")});
+  }
+  for (const auto& e : runs)
+    if (!e.analysed)
+      table.rows.push_back({fmt(e.paperRpm(), "%g"), ratioText(e.ratio()), "-", "-", "-", "-", e.spec->label + ": " + e.problem,
+                            "-", "-", "-", "-", "-", "-", "-", "-"});
+  return table;
+}
+
 }  // namespace
 
 FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, std::ostream& log) {
@@ -121,6 +172,8 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
     if (fs::exists(ah5)) {
       try {
         e.a = readRunAnalysis(ah5);
+        e.a.summary.caseLabel = spec.caseLabel;  // the study knows the case, the run file not
+        e.a.summary.replicate = spec.replicate;
         e.analysed = true;
       } catch (const std::exception& ex) {
         e.problem = std::string("analysis.h5 unreadable: ") + ex.what();
@@ -143,9 +196,21 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
   std::vector<const RunEntry*> done;
   for (const auto& e : runs)
     if (e.analysed) done.push_back(&e);
+  // Figures of single runs show one replicate per case: the first one analysed.
+  std::vector<const RunEntry*> shown;
+  std::set<std::string> casesShown;
+  for (auto* e : done)
+    if (casesShown.insert(e->spec->caseLabel).second) shown.push_back(e);
+  std::vector<an::RunSummary> summaries;
+  for (auto* e : done) summaries.push_back(e->a.summary);
+  const std::vector<an::CaseSummary> cases = an::summariseCases(summaries);
+  const int replicates = study.runs.empty() ? 1 : study.runs.front().run.replicates;
+  const std::string replicateNote =
+      replicates > 1 ? "; figures of single runs show the first replicate of " + std::to_string(replicates)
+                     : "";
   auto byRatio = [&](double ratio) {
     std::vector<const RunEntry*> v;
-    for (auto* e : done)
+    for (auto* e : shown)
       if (same(e->ratio(), ratio)) v.push_back(e);
     std::sort(v.begin(), v.end(),
               [](auto* a, auto* b) { return a->paperRpm() < b->paperRpm(); });
@@ -289,7 +354,7 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
   // Fig. 14: one cataracting speed at every volume ratio (56 rpm when present).
   {
     std::map<double, std::vector<const RunEntry*>> byRpm;
-    for (auto* e : done) byRpm[e->paperRpm()].push_back(e);
+    for (auto* e : shown) byRpm[e->paperRpm()].push_back(e);
     double pick = kNaN;
     for (auto& [rpm, list] : byRpm)
       if (list.size() >= 2 && (std::isnan(pick) || std::fabs(rpm - 56) < std::fabs(pick - 56)))
@@ -516,17 +581,37 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
     // A line per speed over the whole plot: the legend beside it hides none.
     panel.legendCorner = render::ChartPanel::LegendCorner::OutsideRight;
     for (std::size_t k = 0; k < list.size(); ++k) {
-      render::Series s(rpmText(list[k]->paperRpm()), list[k]->a.revolutions,
-                       list[k]->a.weightedBulk);
+      // The case's replicates frame by frame (same schedule): their mean, the band their range.
+      const std::vector<double>& x = list[k]->a.revolutions;
+      render::Series s(rpmText(list[k]->paperRpm()), x, std::vector<double>(x.size(), 0.0));
+      s.low.assign(x.size(), kNaN);
+      s.high.assign(x.size(), kNaN);
+      std::vector<int> count(x.size(), 0);
+      for (auto* e : done) {
+        if (e->spec->caseLabel != list[k]->spec->caseLabel) continue;
+        for (std::size_t i = 0; i < x.size() && i < e->a.weightedBulk.size(); ++i) {
+          const double m = e->a.weightedBulk[i];
+          s.y[i] += m;
+          ++count[i];
+          s.low[i] = std::isnan(s.low[i]) ? m : std::min(s.low[i], m);
+          s.high[i] = std::isnan(s.high[i]) ? m : std::max(s.high[i], m);
+        }
+      }
+      for (std::size_t i = 0; i < x.size(); ++i) s.y[i] = count[i] ? s.y[i] / count[i] : kNaN;
+      if (replicates <= 1) s.low.clear(), s.high.clear();
       s.colour = paletteColour(k);
       panel.series.push_back(s);
     }
     return panel;
   };
+  const std::string curveNote =
+      replicates > 1 ? " Lines: the mean over the " + std::to_string(replicates) +
+                           " replicates of each case; bands: their range, frame by frame."
+                     : "";
   if (!ref.empty()) {
     figure("fig09_all_speeds.png",
            "Fig. 9: bulk mixing index against revolutions for every speed, volume ratio " +
-               ratioText(refRatio) + "." + speedNote,
+               ratioText(refRatio) + "." + curveNote + speedNote,
            [&](const fs::path& p) {
              render::writeChart(ctx,
                                 allSpeedsPanel(ref, "All speeds, volume ratio " +
@@ -545,7 +630,7 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
     if (!panels.empty())
       figure("fig13_volume_ratios.png",
              "Fig. 13: bulk mixing index against revolutions at volume ratios " + which +
-                 ", a line per speed." + speedNote,
+                 ", a line per speed." + curveNote + speedNote,
              [&](const fs::path& p) {
                render::ChartLayout layout;
                layout.columns = static_cast<int>(panels.size());
@@ -589,46 +674,52 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
                ratioText(refRatio) + ".",
            [&](const fs::path& p) { render::writeChart(ctx, profileChart(true), 1200, 800, p); });
   }
-  auto againstRpm = [&](const std::string& yTitle,
-                        const std::function<double(const RunEntry&)>& value, bool surfaceToo,
-                        const std::function<double(const RunEntry&)>& surfaceValue) {
+  // A quantity against speed, a line per volume ratio through the case means, the band their
+  // 95 % interval over the replicates (cases.csv).
+  auto againstRpm = [&](const std::string& yTitle, const std::string& quantity,
+                        const std::string& surfaceQuantity) {
     render::ChartPanel panel;
     panel.x.title = "drum speed (rpm" + std::string(froudeScaled ? ", paper drum)" : ")");
     panel.x.logScale = true;
     panel.y.title = yTitle;
+    const bool surfaceToo = !surfaceQuantity.empty();
     std::size_t k = 0;
     for (double r : ratios) {
-      const auto list = byRatio(r);
-      std::vector<double> x, y, ys;
-      for (auto* e : list) {
-        x.push_back(e->paperRpm());
-        y.push_back(value(*e));
-        if (surfaceToo) ys.push_back(surfaceValue(*e));
-      }
-      render::Series s((surfaceToo ? "bulk, ratio " : "ratio ") + ratioText(r), x, y);
-      s.colour = paletteColour(k);
-      s.markers = true;
-      panel.series.push_back(s);
-      if (surfaceToo) {
-        render::Series t("surface, ratio " + ratioText(r), x, ys);
-        t.colour = paletteColour(k);
-        t.dashed = true;
-        t.markers = true;
-        panel.series.push_back(t);
-      }
+      std::vector<const an::CaseSummary*> list;
+      for (const auto& c : cases)
+        if (same(c.volumeRatio, r)) list.push_back(&c);
+      std::sort(list.begin(), list.end(), [](auto* a, auto* b) { return a->rpm < b->rpm; });
+      auto series = [&](const std::string& q, const std::string& label, bool dashed) {
+        render::Series s(label, {}, {});
+        for (auto* c : list) {
+          const an::Interval& i = (*c)[q];
+          s.x.push_back(c->rpm);
+          s.y.push_back(i.value);
+          s.low.push_back(i.low);
+          s.high.push_back(i.high);
+        }
+        s.colour = paletteColour(k);
+        s.dashed = dashed;
+        s.markers = true;
+        if (dashed) s.low.clear(), s.high.clear();  // one band per ratio: the bulk's
+        return s;
+      };
+      panel.series.push_back(series(quantity, (surfaceToo ? "bulk, ratio " : "ratio ") + ratioText(r), false));
+      if (surfaceToo) panel.series.push_back(series(surfaceQuantity, "surface, ratio " + ratioText(r), true));
       ++k;
     }
     return panel;
   };
+  const std::string bandNote =
+      replicates > 1 ? " Symbols: case means over the replicates; bands: their 95 % t interval (cases.csv)."
+                     : " One run per case: no interval.";
   if (!done.empty()) {
     figure("repose_angle_vs_rpm.png",
            "Dynamic angle of repose (steady-state mean of the line fit over the central 60% of "
            "the free surface) against speed; the paper gives 33.5 degrees (simulation) and 34.5 "
-           "(experiment) at 2 rpm, shown as black and grey symbols." + speedNote,
+           "(experiment) at 2 rpm, shown as black and grey symbols." + bandNote + speedNote,
            [&](const fs::path& p) {
-             auto panel = againstRpm(
-                 "dynamic angle of repose (degrees)",
-                 [](const RunEntry& e) { return e.a.summary.reposeAngle_deg; }, false, {});
+             auto panel = againstRpm("dynamic angle of repose (degrees)", "repose_angle_deg", "");
              panel.title = "Dynamic angle of repose";
              auto paperPoint = [](const char* label, double angle_deg, std::uint8_t grey) {
                render::Series s(label, {2.0}, {angle_deg});
@@ -644,25 +735,21 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
              render::writeChart(ctx, panel, 1200, 800, p);
            });
     figure("final_index_vs_rpm.png",
-           "Steady-state weighted Lacey index against speed for each volume ratio: bulk solid, "
-           "surface dashed (paper: segregation falls with speed in the rolling and cascading "
-           "regimes and rises again in cataracting)." + speedNote,
+           "Steady-state weighted Lacey index (averaged over the grid offsets) against speed for "
+           "each volume ratio: bulk solid, surface dashed (paper: segregation falls with speed in "
+           "the rolling and cascading regimes and rises again in cataracting)." + bandNote + speedNote,
            [&](const fs::path& p) {
-             auto panel = againstRpm(
-                 "steady-state weighted Lacey index M",
-                 [](const RunEntry& e) { return e.a.summary.weightedLaceyBulk; }, true,
-                 [](const RunEntry& e) { return e.a.summary.weightedLaceySurface; });
+             auto panel = againstRpm("steady-state weighted Lacey index M (grid mean)",
+                                     "weighted_lacey_bulk_grid_mean", "weighted_lacey_surface_grid_mean");
              panel.title = "Final mixing index";
              panel.y.min = 0;
              render::writeChart(ctx, panel, 1200, 800, p);
            });
     figure("radial_segregation_vs_rpm.png",
            "Radial core-segregation index against speed (+1: small beads all in the core, -1: "
-           "all at the periphery, reverse segregation; 0: no radial order).",
+           "all at the periphery, reverse segregation; 0: no radial order)." + bandNote,
            [&](const fs::path& p) {
-             auto panel = againstRpm(
-                 "radial core-segregation index",
-                 [](const RunEntry& e) { return e.a.summary.radialSegregation; }, false, {});
+             auto panel = againstRpm("radial core-segregation index", "radial_segregation", "");
              panel.title = "Core (> 0) and reverse (< 0) segregation";
              panel.y.min = -1;
              panel.y.max = 1;
@@ -694,13 +781,14 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
            });
   }
 
-  // Tables: summary.csv and paper_comparison.md.
-  std::vector<an::RunSummary> summaries;
-  for (auto* e : done) summaries.push_back(e->a.summary);
+  // Tables: summary.csv, cases.csv and paper_comparison.md.
   {
     std::ostringstream s;
     an::writeSummaryCsv(s, summaries);
     writeTextAtomic(outDir / "summary.csv", s.str());
+    std::ostringstream c;
+    an::writeCasesCsv(c, cases);
+    writeTextAtomic(outDir / "cases.csv", c.str());
   }
   {
     std::ostringstream m;
@@ -718,30 +806,7 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
   }
 
   // index.html with the summary table and the findings.
-  render::SummaryTable table;
-  table.caption = "Runs of study " + study.name + " (also in summary.csv)";
-  table.header = {"speed (rpm)", "volume ratio", "beads", "bed fill / packing", "Froude",
-                  "regime", "repose angle (deg)",
-                  "M bulk", "M surface", "Lacey bulk", "petals", "radial core index",
-                  "active layer (mm)", "steady from (rev)"};
-  for (auto* e : done) {
-    const auto& s = e->a.summary;
-    table.rows.push_back({fmt(e->paperRpm(), "%g"), ratioText(e->ratio()),
-                          std::to_string(e->a.particles),
-                          fmt(e->a.fillFraction, "%.3f") + " / " +
-                              fmt(e->a.packingFraction, "%.3f"),
-                          fmt(s.froude),
-                          s.regime, fmt(s.reposeAngle_deg, "%.1f") + " +/- " +
-                          fmt(s.reposeSpread_deg, "%.1f"), fmt(s.weightedLaceyBulk, "%.3f"),
-                          fmt(s.weightedLaceySurface, "%.3f"), fmt(s.laceyBulk, "%.3f"),
-                          std::to_string(s.petals), fmt(s.radialSegregation, "%.2f"),
-                          fmt(1000 * s.activeLayerThickness_m, "%.1f"),
-                          fmt(s.steadyStateRevolutions, "%.1f")});
-  }
-  for (const auto& e : runs)
-    if (!e.analysed)
-      table.rows.push_back({fmt(e.paperRpm(), "%g"), ratioText(e.ratio()), "-", "-", "-",
-                            e.problem, "-", "-", "-", "-", "-", "-", "-", "-"});
+  render::SummaryTable table = caseTable(study, cases, done, runs);
   render::SummaryTable findings;
   findings.caption = "The paper's findings, judged from these runs (rules in paper_comparison.md)";
   findings.header = {"finding", "verdict", "evidence"};
@@ -750,7 +815,7 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
   std::vector<render::SummaryTable> tables = {table, findings};
   render::writeFigureIndex(figDir / "index.html",
                            "drumseg: " + study.name + " (" + std::to_string(result.runsAnalysed) +
-                               " of " + std::to_string(runs.size()) + " runs)",
+                               " of " + std::to_string(runs.size()) + " runs" + replicateNote + ")",
                            entries, tables);
   for (const auto& p : result.problems) log << "figures: problem: " << p << "\n";
   return result;

@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -34,6 +36,37 @@ const RunAnalysis* findRun(const std::vector<RunAnalysis>& runs, double paperRpm
     if (std::fabs(r.paperRpm - paperRpm) < 1e-6 && std::fabs(r.volumeRatio - ratio) < 1e-6)
       return &r;
   return nullptr;
+}
+
+// The findings table of paper_comparison.md: every verdict cell is exactly one of the five
+// words, and the two radial findings say what the interval printed beside them says (ci.yaml
+// has one run per case: the interval is the noise floor's).
+void checkVerdicts(const std::string& md) {
+  const std::set<std::string> words = {"reproduced", "contradicted", "not resolved",
+                                       "not resolved (1 replicate)", "not tested"};
+  const std::size_t table = md.find("| finding | verdict | evidence |");
+  ASSERT_NE(table, std::string::npos) << md;
+  std::istringstream rows(md.substr(table));
+  std::string line;
+  std::getline(rows, line);
+  std::getline(rows, line);  // |---|
+  int findings = 0;
+  while (std::getline(rows, line) && line.starts_with("| ")) {
+    const std::size_t a = line.find(" | "), b = line.find(" | ", a + 3);
+    ASSERT_NE(b, std::string::npos) << line;
+    const std::string claim = line.substr(2, a - 2), verdict = line.substr(a + 3, b - a - 3);
+    EXPECT_TRUE(words.count(verdict)) << "verdict '" << verdict << "' in: " << line;
+    const std::size_t at = line.find("radial core index ");
+    if (at != std::string::npos && words.count(verdict)) {
+      double value = 0, low = 0, high = 0;
+      ASSERT_EQ(std::sscanf(line.c_str() + at, "radial core index %lf [%lf, %lf]", &value, &low, &high), 3) << line;
+      const bool reverseClaim = claim.starts_with("Reverse");  // < 0 is the paper's effect
+      const bool paperWay = reverseClaim ? high < 0 : low > 0, otherWay = reverseClaim ? low > 0 : high < 0;
+      EXPECT_EQ(verdict, paperWay ? "reproduced" : otherWay ? "contradicted" : "not resolved (1 replicate)") << line;
+    }
+    ++findings;
+  }
+  EXPECT_EQ(findings, 6);
 }
 
 }  // namespace
@@ -112,8 +145,11 @@ TEST(EndToEnd, CiStudyGivesRunsAnalysesFiguresAndThePapersTrends) {
   // The tables and the figure set.
   const std::string summary = slurp(out / "summary.csv");
   EXPECT_EQ(std::count(summary.begin(), summary.end(), '\n'), 5);  // header + 4 runs
+  const std::string cases = slurp(out / "cases.csv");
+  EXPECT_EQ(cases.rfind("case,rpm,volume_ratio,froude,regime,regime_votes,runs,quantity,mean,", 0), 0u);
+  EXPECT_NE(cases.find(",radial_segregation,"), std::string::npos);
   const std::string comparison = slurp(out / "paper_comparison.md");
-  EXPECT_NE(comparison.find("reproduced"), std::string::npos);
+  checkVerdicts(comparison);
   EXPECT_NE(comparison.find("Image analysis validation"), std::string::npos);
   const fs::path figs = out / "figures";
   for (const char* f : {"fig05_sun_pattern.png", "fig06_steady_states.png",
