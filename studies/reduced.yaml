@@ -1,27 +1,30 @@
-# studies/reduced.yaml: the default `make`. All 7 paper speeds x 3 volume ratios, with the
-# paper's beads and contact law, in a drum small enough that `make` (with -j2) finishes in
-# under an hour on a 2-core machine.
+# studies/reduced.yaml: the default `make`. All 7 paper speeds x 3 volume ratios, 3 replicates
+# of each (63 runs), with the paper's beads and contact law, in a drum small enough that `make`
+# (with -j2) finishes within an hour on a 2-core machine.
 #
 # What was reduced, and why:
-#   - Drum radius 20 mm instead of 100 mm, faceplate spacing 4 mm (two big diameters) instead
-#     of 10 mm: about 1500-2600 beads per run instead of ~150k. The cost of a run is beads x
-#     steps, and the steps of a revolution grow as 1/rpm, so the slow speeds dominate.
+#   - Drum radius 15 mm instead of 100 mm, faceplate spacing 4 mm (two big diameters) instead
+#     of 10 mm: about 800-1500 beads per run instead of ~150k. The cost of a run is beads x
+#     steps; beads grow as R^2 and, at a fixed Froude number, the steps of a revolution as
+#     sqrt(R), so a run costs ~R^2.5: the 15 mm drum is half the 20 mm drum of drumseg 0.2.
+#     That buys the 3 replicates (independently filled beds) that give every number of
+#     cases.csv its confidence interval: one larger drum without replicates cannot tell an
+#     effect from bed-to-bed noise. docs/validation.md runs the paper's drum itself.
 #   - Speeds Froude-scaled: drum.paper_rpm is the paper's speed and the simulated speed is
-#     rpm = paper_rpm x sqrt(0.1 / 0.02) (4.5 ... 179 rpm), so each run keeps the paper run's
-#     Froude number Fr = R omega^2 / g, hence its flow regime (slumping/rolling ... cataracting).
-#   - 3 revolutions per run (the paper: ten and more). The radial core forms within about one
-#     revolution (paper section 4.1), so the steady-state index is reached; the ten-revolution
-#     sun pattern of Fig. 5 is a paper-size result.
+#     rpm = paper_rpm x sqrt(0.1 / 0.015) (5.2 ... 207 rpm), so each run keeps the paper run's
+#     Froude number Fr = R omega^2 / g.
+#   - 2.5 revolutions per run (the paper: ten and more), the last one averaged as the steady
+#     state. The radial core forms within about one revolution (paper section 4.1); a run
+#     whose index has not settled by then is reported as "no steady state", not averaged
+#     over. The ten-revolution sun pattern of Fig. 5 is a paper-size result.
 #   - Settling capped at 1 s simulated per phase (the beds here settle in ~0.2 s).
-# Cost (printed by `drumseg plan`): 2.4e10 particle-steps in runs (+ at most 6e8 settling),
-# i.e. ~41 minutes on 2 cores at the assumed 5e6 particle-steps/s per core, ~30 minutes at the
-# 6.9e6 measured on a settled ci.yaml bed (engine of 2026-12-14, one thread); the slowest
-# single run (2 rpm, ratio 1: 2.0e6 steps x 2581 beads) takes ~13-17 minutes of that.
+# Cost: `drumseg plan studies/reduced.yaml` prints it from a speed probe of every run;
+# README.md gives the measured wall time of `make`.
 study: reduced
-description: "7 speeds x 3 ratios, 40 x 4 mm drum, Froude-scaled speeds, 3 revolutions"
+description: "7 speeds x 3 ratios x 3 replicates, 30 x 4 mm drum, Froude-scaled speeds, 2.5 revolutions"
 
 drum:
-  radius_m: 0.02
+  radius_m: 0.015
   length_m: 0.004
   froude_reference_radius_m: 0.1
 
@@ -53,12 +56,13 @@ fill:
   max_settle_time_s: 1.0
 
 run:
-  revolutions: 3
+  revolutions: 2.5
+  replicates: 3        # each case from 3 independently filled beds
   frames_per_revolution: 12
   checkpoint_every_revolutions: 0.5
 
 analysis:
-  cell_size_m: 0.003   # ~13 cells across the drum, ~60 equivalent small beads per full cell
+  cell_size_m: 0.003   # 10 cells across the drum, ~60 equivalent small beads per full cell
   min_occupancy: 10
   steady_state_revolutions: 1
 
