@@ -12,8 +12,9 @@
 // `concurrent` probes run at once, as make -jN runs N runs side by side: each is timed while the
 // others step (a probe that finishes early keeps stepping until all are done), so the rate
 // includes what runs sharing the machine cost each other (caches, memory bandwidth, cores that
-// are hyperthreads of one). On this project's 2-core host two runs at once go ~1.6x slower each
-// than one alone, which a lone probe does not see.
+// are hyperthreads of one), and the probe takes 1/N of the time. On this project's quiet 2-core
+// host two at once cost nothing: studies/reduced.yaml's 63 probes gave a median of 1.26e7-1.28e7
+// particle-steps/s two at once against 0.93e7-1.03e7 alone (2 alternating rounds).
 #pragma once
 
 #include <iosfwd>
