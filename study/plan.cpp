@@ -173,10 +173,20 @@ void estimateCost(const StudySpec& st, const fs::path& outDir, const PlanOptions
     for (const RunSpec& r : st.runs) rates[r.id] = kAssumedSpeed;
     cost.speedSource = "assumed, not measured (--calibrate measures it)";
   }
+  // Replicates differ only by their bed's seed, and one probe (0.2 s of stepping) scatters by
+  // +/- 15 %: a case's replicates share the mean of their probes (studies/reduced.yaml,
+  // 2026-12-16: 61 of 63 runs within 30 % of their wall time, against 54 with their own probe).
+  std::map<std::string, std::pair<double, int>> caseRate;
+  for (const RunSpec& r : st.runs) {
+    auto& [sum, n] = caseRate[r.caseLabel];
+    sum += rates[r.id];
+    ++n;
+  }
   double seconds = 0;
   for (const RunSpec& r : st.runs) {
     const auto [nBig, nSmall] = beadCounts(r.sim, r.fill);
-    cost.runSeconds[r.id] = static_cast<double>(nBig + nSmall) * static_cast<double>(frameSchedule(r).totalSteps()) / rates[r.id];
+    const auto [sum, n] = caseRate[r.caseLabel];
+    cost.runSeconds[r.id] = static_cast<double>(nBig + nSmall) * static_cast<double>(frameSchedule(r).totalSteps()) / (sum / n);
     seconds += cost.runSeconds[r.id];
   }
   cost.particleStepsPerCoreSecond = cost.runParticleSteps / seconds;  // the runs' mean, weighted by their work

@@ -72,5 +72,36 @@ TEST(SpeedProbe, ProbesRunAsManyAtOnceAsTheRunsWill) {
   EXPECT_NE(again.str().find("1 at once"), std::string::npos) << again.str();
 }
 
+// Replicates of a case share the mean of their probes: their estimates differ only by their
+// particle-steps.
+TEST(SpeedProbe, ReplicatesOfACaseShareTheirMeanRate) {
+  ScratchDir d("speed_probe_replicates");
+  writeText(d.file("p.yaml"),
+            "study: p\ndrum: {radius_m: 0.008, length_m: 0.003}\nintegration: {threads: 1, max_overlap_fraction: 0.5}\n"
+            "fill: {seed: 3, max_settle_time_s: 0.3}\nrun: {revolutions: 0.5, frames_per_revolution: 10, replicates: 2}\n"
+            "matrix:\n  drum.rpm: [10, 60]\n");
+  PlanOptions opt;
+  opt.drumsegPath = "/bin/false";
+  opt.jobs = 1;
+  std::ostringstream log;
+  const PlanResult a = planStudy(d.file("p.yaml"), d.path() / "out", opt, log);
+  ASSERT_EQ(a.study.runs.size(), 4u);
+  const std::string stored = readText((a.outDir / "engine_speed.txt").string());
+  auto rateOf = [&](const RunSpec& r) {
+    const auto at = stored.find("run_" + r.id + " ");
+    return std::stod(stored.substr(at + r.id.size() + 5));
+  };
+  for (std::size_t c = 0; c < 2; ++c) {
+    const RunSpec &r1 = a.study.runs[2 * c], &r2 = a.study.runs[2 * c + 1];
+    ASSERT_EQ(r1.caseLabel, r2.caseLabel);
+    const double mean = 0.5 * (rateOf(r1) + rateOf(r2));
+    for (const RunSpec* r : {&r1, &r2}) {
+      const auto [nBig, nSmall] = beadCounts(r->sim, r->fill);
+      const double work = (nBig + nSmall) * static_cast<double>(frameSchedule(*r).totalSteps());
+      EXPECT_NEAR(a.cost.runSeconds.at(r->id), work / mean, 1e-12 * work / mean) << r->label;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace drumseg::study
