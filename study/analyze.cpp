@@ -334,7 +334,8 @@ RunAnalysis analyzeRun(const fs::path& runH5, const AnalysisSettings& settings,
   s.runRevolutions = out.revolutions.back();
   s.runTime_s = out.time_s.back();
   if (frames >= 2) {
-    const an::SteadyState st = an::steadyState(out.revolutions, out.weightedBulk);
+    // Of the grid-averaged M, as the verdicts use: the paper grid's alone moves with its placement.
+    const an::SteadyState st = an::steadyState(out.revolutions, out.weightedBulkGridMean);
     if (st.reached) {
       s.steadyStateRevolutions = st.time;
       s.steadyStateTime_s = meta.rpm > 0 ? st.time * 60.0 / meta.rpm : kNaN;

@@ -38,7 +38,8 @@ struct RunSummary {
   int petals = 0;                     // sun-pattern petals (petals.h)
   double radialSegregation = 0;       // coreSegregation (radial.h): > 0 core, < 0 reverse
   double activeLayerThickness_m = 0;  // from the normal-line velocity profile (fields.h)
-  double steadyStateTime_s = 0;       // start of the steady state of M (series.h), NaN: none
+  double steadyStateTime_s = 0;       // start of the steady state of the grid-averaged M
+                                      // (series.h), NaN: none
   double steadyStateRevolutions = 0;  // the same in drum revolutions
   double runRevolutions = 0;          // length of the run (a missing steady state is "none
   double runTime_s = 0;               //   within runRevolutions / runTime_s")
