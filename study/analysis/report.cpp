@@ -234,7 +234,7 @@ Finding findingRadialSign(const Judge& j, double rpm, int sign, const std::strin
   if (!tested) return j.finding(claim, false, Outcome::NotResolved, "no " + fmt(rpm) + " rpm run at volume ratio 1");
   const Interval i = j.mean(c->values("radial_segregation"), j.floor.radialSegregation);
   return j.finding(claim, true, judge(i, sign),
-                   "radial core index " + withInterval(i) + " over " + std::to_string(i.n) + " runs (rule: " +
+                   "radial core index " + withInterval(i) + " over " + std::to_string(i.n) + (i.n == 1 ? " run" : " runs") + " (rule: " +
                        (sign < 0 ? "< 0, small beads outside" : "> 0, a small core") + ", resolved)");
 }
 

@@ -124,7 +124,7 @@ TEST(Findings, OneReplicateIsJudgedWithTheNoiseFloor) {
   for (const auto& v : verdicts(runs, kHugeFloor)) EXPECT_EQ(v, "not resolved (1 replicate)");
   const Finding f = paperFindings(runs, kTinyFloor).at(1);
   // 1.96 sigma around the single value.
-  EXPECT_NE(f.evidence.find("radial core index -0.300 [-0.302, -0.298] over 1 runs"), std::string::npos) << f.evidence;
+  EXPECT_NE(f.evidence.find("radial core index -0.300 [-0.302, -0.298] over 1 run (rule"), std::string::npos) << f.evidence;
   EXPECT_NE(f.evidence.find("bed-to-bed sd measured in a test"), std::string::npos) << f.evidence;
   t.radial80 = 0.3;
   EXPECT_EQ(verdicts(study(t), kTinyFloor).at(1), "contradicted");
