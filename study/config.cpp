@@ -50,8 +50,6 @@ std::string engineVersion() {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 enum class Type { Number, Integer, Unsigned, Text };
 // Bed: hashed into the bed id (and so into every run id using it). Run: run id only.
 // Analysis: neither (changing it reruns only analyses). Study: how the study expands into runs
