@@ -3,6 +3,7 @@
 #   make test            set up, build, run the whole test suite (ctest)
 #   make study STUDY=studies/X.yaml   run any study into out/X/
 #   make paper           the full paper study (studies/paper.yaml)
+#   make validation      the paper-scale validation studies (docs/validation.md; ~2 h on 2 cores)
 #   make submit STUDY=... [SUBMIT_FLAGS=...]   the study as Slurm jobs (drumseg submit --slurm)
 #   make bed STUDY=...   only the settled beds of a study
 #   make bench           engine speed (particle-steps/s), beside LAMMPS on the same drum
@@ -19,7 +20,7 @@ NPROC  := $(shell nproc 2>/dev/null || echo 2)
 # Runs are single-threaded: without -j the study runs one per core anyway (make -jN overrides).
 STUDY_JOBS = $(if $(findstring -j,$(MAKEFLAGS)),,-j$(NPROC))
 
-.PHONY: all deps configure build test study submit paper bed bench fuzz status clean distclean
+.PHONY: all deps configure build test study submit paper validation bed bench fuzz status clean distclean
 
 all: study
 
@@ -60,6 +61,17 @@ status: build
 
 paper:
 	$(MAKE) study STUDY=studies/paper.yaml
+
+# docs/validation.md: the drum thickness question, then the paper's drum at 56 and 80 rpm, then
+# the two one-run studies of the 100 mm drum side by side. Every run resumes from its checkpoints.
+VALIDATION_D100 := validation_d100_2rpm validation_d100_8rpm
+validation: build
+	$(MAKE) study STUDY=studies/validation_thickness.yaml
+	$(MAKE) study STUDY=studies/validation_d200.yaml
+	$(MAKE) -j2 $(addprefix study-,$(VALIDATION_D100))
+
+study-%:
+	$(MAKE) study STUDY=studies/$*.yaml
 
 bench: build
 	@.setup/deps.sh bench

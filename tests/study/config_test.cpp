@@ -439,6 +439,37 @@ TEST(StudyConfig, ReplicatesAreAStudySettingInRange) {
   EXPECT_NE(errorOf(f).find(f + ":16: matrix key 'run.replicates': a study setting"), std::string::npos) << errorOf(f);
 }
 
+// The validation studies of docs/validation.md are what the issue asked for: the paper's drum at
+// 56 and 80 rpm, the 100 mm drum at Froude-matched 2 and 8 rpm, the thickness sweep of the
+// reduced drum.
+TEST(StudyConfig, ValidationStudiesAreThePaperScaleCases) {
+  auto load = [](const char* name) { return loadStudy(std::string(DRUMSEG_SOURCE_DIR) + "/studies/" + name + ".yaml"); };
+  const StudySpec d200 = load("validation_d200");
+  ASSERT_EQ(d200.runs.size(), 2u);
+  for (const auto& r : d200.runs) {
+    EXPECT_EQ(r.sim.drum.radius_m, 0.1);
+    EXPECT_EQ(r.sim.drum.length_m, 0.01);
+    EXPECT_EQ(r.sim.integration.dt_s, 2e-5);
+    EXPECT_EQ(r.fill.volumeRatio, 1.0);
+    EXPECT_GE(r.run.revolutions, 3.0);
+  }
+  EXPECT_EQ(d200.runs[0].sim.drum.rpm, 56);
+  EXPECT_EQ(d200.runs[1].sim.drum.rpm, 80);
+  for (const auto& [name, paperRpm] : {std::pair{"validation_d100_2rpm", 2.0}, std::pair{"validation_d100_8rpm", 8.0}}) {
+    const StudySpec s = load(name);
+    ASSERT_EQ(s.runs.size(), 1u) << name;
+    const RunSpec& r = s.runs.front();
+    EXPECT_EQ(r.sim.drum.radius_m, 0.05) << name;
+    EXPECT_EQ(r.sim.drum.length_m, 0.01) << name;
+    EXPECT_NEAR(r.sim.drum.rpm, paperRpm * std::sqrt(2.0), 1e-9) << name;  // the paper drum's Froude number
+  }
+  const StudySpec t = load("validation_thickness");
+  std::set<double> lengths;
+  for (const auto& r : t.runs) lengths.insert(r.sim.drum.length_m);
+  EXPECT_EQ(lengths, (std::set<double>{0.004, 0.006, 0.008, 0.01}));
+  EXPECT_EQ(t.runs.size(), 12u);  // 3 replicates each
+}
+
 TEST(StudyConfig, ShippedStudiesAreValid) {
   for (const char* name : {"ci", "reduced", "paper"}) {
     const std::string path = std::string(DRUMSEG_SOURCE_DIR) + "/studies/" + name + ".yaml";

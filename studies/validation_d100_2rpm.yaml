@@ -1,0 +1,48 @@
+# studies/validation_d100_2rpm.yaml: the slow-speed repose angle (paper: 33.5 deg simulated, 34.5
+# measured at 2 rpm) in a D x L = 100 x 10 mm drum (~37k beads) at the Froude-matched speed
+# (2 x sqrt(0.1 / 0.05) = 2.83 rpm), volume ratio 1, for 0.5 revolution: past the first
+# avalanche, the dynamic angle averaged over the last 0.25 revolution. Part of `make validation`.
+study: validation_d100_2rpm
+description: "100 x 10 mm drum, 2 paper rpm (Froude-matched), ratio 1, 0.5 revolution"
+
+drum:
+  radius_m: 0.05
+  length_m: 0.01
+  froude_reference_radius_m: 0.1
+
+beads:
+  big: {d_min_m: 1.6e-3, d_max_m: 2.0e-3}
+  small: {d_min_m: 0.8e-3, d_max_m: 0.9e-3}
+
+material:
+  density_kgpm3: 2500
+  restitution: 0.9
+  friction_particle: 0.4
+  friction_cylinder: 0.9
+  friction_faceplate: 0.4
+
+contact:
+  kn_Npm: 80           # as studies/paper.yaml; kt = 2/7 kn
+
+integration:
+  dt_s: 2.0e-5
+  threads: 1           # one core per run: make -j2 runs the two runs side by side
+
+fill:
+  fill_fraction: 0.5
+  packing_fraction: 0.6
+  seed: 1
+  max_settle_time_s: 1.0
+
+run:
+  revolutions: 0.5
+  frames_per_revolution: 40
+  checkpoint_every_revolutions: 0.05
+
+analysis:
+  cell_size_m: 0.005
+  steady_state_revolutions: 0.25
+
+matrix:
+  drum.paper_rpm: [2]
+  fill.volume_ratio: [1]
