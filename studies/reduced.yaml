@@ -9,7 +9,10 @@
 #     sqrt(R), so a run costs ~R^2.5: the 15 mm drum is half the 20 mm drum of drumseg 0.2.
 #     That buys the 3 replicates (independently filled beds) that give every number of
 #     cases.csv its confidence interval: one larger drum without replicates cannot tell an
-#     effect from bed-to-bed noise. docs/validation.md runs the paper's drum itself.
+#     effect from bed-to-bed noise. docs/validation.md runs the paper's drum itself. L stays
+#     4 mm: at L = 4, 6, 8, 10 mm this drum's 2 rpm angle (27.7 to 25.9 deg, intervals
+#     overlapping), bulk M and radial core do not move resolvably (docs/validation.md), and 10 mm
+#     costs 2.5 times as much.
 #   - Speeds Froude-scaled: drum.paper_rpm is the paper's speed and the simulated speed is
 #     rpm = paper_rpm x sqrt(0.1 / 0.015) (5.2 ... 207 rpm), so each run keeps the paper run's
 #     Froude number Fr = R omega^2 / g.
