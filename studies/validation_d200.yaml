@@ -27,6 +27,10 @@ contact:
 integration:
   dt_s: 2.0e-5
   threads: 1           # one core per run: make -j2 runs the two runs side by side
+  # A bed 100 mm deep on kn = 80 N/m: force chains at the bottom press beads into each other and
+  # the cylinder by a quarter of a small radius at rest (the paper drum's runs stopped at 0.25
+  # at their first steps); half a radius still stops a blow-up.
+  max_overlap_fraction: 0.5
 
 fill:
   fill_fraction: 0.5
