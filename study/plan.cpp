@@ -135,15 +135,16 @@ double CostEstimate::coreHours() const {
 
 namespace {
 
-// Each run's time on one core from its probed speed (study/speed_probe.h), kept per run id in
-// DIR/engine_speed.txt for this engine version; probed when missing (calibrate -1) or asked
-// (1), else the stored or the assumed speed.
 // make -jN from the Makefile runs one run per core; a run of T threads takes T of them.
 int defaultJobs(const StudySpec& st) {
   const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const int threads = st.runs.empty() ? 1 : st.runs.front().sim.integration.threads;
   return threads <= 0 ? 1 : std::max(1, cores / threads);
 }
+
+// Each run's time on one core from its probed speed (study/speed_probe.h), kept per run id in
+// DIR/engine_speed.txt for this engine version; probed when missing (calibrate -1) or asked
+// (1), else the stored or the assumed speed.
 
 void estimateCost(const StudySpec& st, const fs::path& outDir, const PlanOptions& options, CostEstimate& cost,
                   std::ostream& console) {

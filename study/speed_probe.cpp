@@ -96,7 +96,13 @@ std::map<std::string, double> probeRunSpeeds(const StudySpec& study, std::ostrea
   std::atomic<int> probing{concurrent};
   auto worker = [&] {
     std::unique_ptr<Simulation> sim;
-    for (std::size_t k; (k = next++) < tasks.size();) probeOne(tasks[k], sim);
+    for (std::size_t k; (k = next++) < tasks.size();) {
+      try {  // an exception must not leave a thread: it is reported after the join
+        probeOne(tasks[k], sim);
+      } catch (const std::exception& e) {
+        tasks[k].error = "engine speed probe of run " + tasks[k].run->id + " failed: " + e.what();
+      }
+    }
     --probing;
     // Keep loading the machine while other probes are timed, as the runs will.
     while (sim && probing.load() > 0) sim->step(100);
