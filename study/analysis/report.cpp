@@ -23,17 +23,16 @@ std::string fmt(double v, const char* f = "%.6g") {
   return buf;
 }
 
-// CSV field: quoted when it holds a comma, quote or newline.
+bool same(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(1.0, std::abs(b)); }
+
+}  // namespace
+
 std::string csvField(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string q = "\"";
   for (char c : s) q += (c == '"') ? std::string("\"\"") : std::string(1, c);
   return q + "\"";
 }
-
-bool same(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(1.0, std::abs(b)); }
-
-}  // namespace
 
 std::string summaryCsvHeader() {
   return "run,case,replicate,rpm,volume_ratio,froude,regime,airborne_fraction,rest_fraction,"
