@@ -6,8 +6,11 @@
 // its own beads in its own drum length: the drum of radius min(R, 20 mm) filled like the run's
 // bed (settling capped at 0.3 s simulated), then turned at the run's Froude number, 2,000
 // steps to set the bed moving and rebuild the neighbour lists, then 2,000 steps timed. Per
-// particle-step the cost depends on the local packing, not the drum's size, so the small drum
-// stands for a large one. One fill per bed, one thread per probe.
+// particle-step the cost depends on the local packing, so the small drum stands for a larger
+// one up to the bench's 41k beads (0.9e7-1.1e7 particle-steps/s there, docs/performance.md),
+// but not for the paper drum's 160k: those runs went at 4.4e6-5.3e6 against a probe of 1.2e7 on
+// this host (the state no longer fits the caches), so their estimate is up to 2.5x short.
+// One fill per bed, one thread per probe.
 //
 // `concurrent` probes run at once, as make -jN runs N runs side by side: each is timed while the
 // others step (a probe that finishes early keeps stepping until all are done), so the rate
