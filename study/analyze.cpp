@@ -556,6 +556,15 @@ RunAnalysis analyzeRun(const fs::path& runH5, const AnalysisSettings& settings,
   return out;
 }
 
+namespace {
+
+// An attribute that files written before it lack: `fallback` there.
+double optionalAttribute(hid_t object, const char* name, double fallback = kNaN) {
+  return h5::hasAttribute(object, name) ? h5::readDoubleAttribute(object, name) : fallback;
+}
+
+}  // namespace
+
 RunAnalysis readRunAnalysis(const fs::path& analysisH5) {
   RunAnalysis out;
   h5::File file = h5::File::openReadOnly(analysisH5.string());
@@ -567,11 +576,8 @@ RunAnalysis readRunAnalysis(const fs::path& analysisH5) {
   out.volumeRatio = h5::readDoubleAttribute(root, "volume_ratio");
   out.particles = static_cast<std::size_t>(h5::readInt64Attribute(root, "particles"));
   // Written since 0.1.0's bed report; older files lack them.
-  auto optional = [&](const char* name) {
-    return h5::hasAttribute(root, name) ? h5::readDoubleAttribute(root, name) : kNaN;
-  };
-  out.fillFraction = optional("bed_fill_fraction");
-  out.packingFraction = optional("bed_packing_fraction");
+  out.fillFraction = optionalAttribute(root, "bed_fill_fraction");
+  out.packingFraction = optionalAttribute(root, "bed_packing_fraction");
   out.steadyFirstFrame =
       static_cast<std::size_t>(h5::readInt64Attribute(root, "steady_first_frame"));
   out.gridOffsets = h5::hasAttribute(root, "grid_offsets")  // 0: written before grid offsets
@@ -676,13 +682,10 @@ RunAnalysis readRunAnalysis(const fs::path& analysisH5) {
     s.volumeRatio = out.volumeRatio;
     s.froude = h5::readDoubleAttribute(g.id(), "froude");
     // The measured regime's numbers, written since the regime is measured; older files lack them.
-    auto optionalIn = [&](const char* name) {
-      return h5::hasAttribute(g.id(), name) ? h5::readDoubleAttribute(g.id(), name) : kNaN;
-    };
-    s.airborneFraction = optionalIn("airborne_fraction");
-    s.restFraction = optionalIn("rest_fraction");
-    s.surfaceBend_deg = optionalIn("surface_bend_deg");
-    s.carriedFraction = optionalIn("carried_fraction");
+    s.airborneFraction = optionalAttribute(g.id(), "airborne_fraction");
+    s.restFraction = optionalAttribute(g.id(), "rest_fraction");
+    s.surfaceBend_deg = optionalAttribute(g.id(), "surface_bend_deg");
+    s.carriedFraction = optionalAttribute(g.id(), "carried_fraction");
     out.regime.airborne = s.airborneFraction;
     out.regime.restFraction = s.restFraction;
     out.regime.bend_deg = s.surfaceBend_deg;
@@ -694,13 +697,10 @@ RunAnalysis readRunAnalysis(const fs::path& analysisH5) {
     s.weightedLaceyBulk = h5::readDoubleAttribute(g.id(), "weighted_lacey_bulk");
     s.weightedLaceySurface = h5::readDoubleAttribute(g.id(), "weighted_lacey_surface");
     // Over the grid offsets; NaN in files written before them.
-    auto optionalGrid = [&](const char* name) {
-      return h5::hasAttribute(g.id(), name) ? h5::readDoubleAttribute(g.id(), name) : kNaN;
-    };
-    s.weightedLaceyBulkGridMean = optionalGrid("weighted_lacey_bulk_grid_mean");
-    s.weightedLaceyBulkGridSpread = optionalGrid("weighted_lacey_bulk_grid_spread");
-    s.weightedLaceySurfaceGridMean = optionalGrid("weighted_lacey_surface_grid_mean");
-    s.weightedLaceySurfaceGridSpread = optionalGrid("weighted_lacey_surface_grid_spread");
+    s.weightedLaceyBulkGridMean = optionalAttribute(g.id(), "weighted_lacey_bulk_grid_mean");
+    s.weightedLaceyBulkGridSpread = optionalAttribute(g.id(), "weighted_lacey_bulk_grid_spread");
+    s.weightedLaceySurfaceGridMean = optionalAttribute(g.id(), "weighted_lacey_surface_grid_mean");
+    s.weightedLaceySurfaceGridSpread = optionalAttribute(g.id(), "weighted_lacey_surface_grid_spread");
     s.laceyBulk = h5::readDoubleAttribute(g.id(), "lacey_bulk");
     s.laceySurface = h5::readDoubleAttribute(g.id(), "lacey_surface");
     s.petals = out.petals.petals;
@@ -709,11 +709,8 @@ RunAnalysis readRunAnalysis(const fs::path& analysisH5) {
     s.steadyStateTime_s = h5::readDoubleAttribute(g.id(), "steady_state_time_s");
     s.steadyStateRevolutions = h5::readDoubleAttribute(g.id(), "steady_state_revolutions");
     // The run's length; older files lack it: their last frame says the same.
-    s.runRevolutions = h5::hasAttribute(g.id(), "run_revolutions")
-                           ? h5::readDoubleAttribute(g.id(), "run_revolutions")
-                           : (out.revolutions.empty() ? kNaN : out.revolutions.back());
-    s.runTime_s = h5::hasAttribute(g.id(), "run_time_s") ? h5::readDoubleAttribute(g.id(), "run_time_s")
-                                                         : (out.time_s.empty() ? kNaN : out.time_s.back());
+    s.runRevolutions = optionalAttribute(g.id(), "run_revolutions", out.revolutions.empty() ? kNaN : out.revolutions.back());
+    s.runTime_s = optionalAttribute(g.id(), "run_time_s", out.time_s.empty() ? kNaN : out.time_s.back());
     out.seconds = h5::readDoubleAttribute(g.id(), "analysis_seconds");
   }
   return out;
