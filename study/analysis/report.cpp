@@ -111,6 +111,7 @@ std::string withInterval(const Interval& i, const char* f = "%.3f") {
 }
 
 bool flowing(const std::string& regime) { return regime == "rolling" || regime == "cascading"; }
+bool cataracting(const std::string& regime) { return regime == "cataracting"; }
 
 double mOf(const RunSummary& r) { return r.weightedLaceyBulkGridMean; }
 
@@ -137,13 +138,13 @@ std::string measuredRegimes(const std::vector<CaseSummary>& cases) {
   for (const auto& c : cases)
     if (std::none_of(rpms.begin(), rpms.end(), [&](double r) { return same(r, c.rpm); })) rpms.push_back(c.rpm);
   std::sort(rpms.begin(), rpms.end());
-  std::string t = "measured regimes: ";
+  std::string t;
   for (double rpm : rpms) {
     std::string majority;
     double froude = 0;
-    t += (t.back() == ' ' ? "" : "; ") + fmt(rpm) + " rpm " + regimeVotes(cases, rpm, majority, froude);
+    t += (t.empty() ? "" : "; ") + fmt(rpm) + " rpm " + regimeVotes(cases, rpm, majority, froude);
   }
-  return t;
+  return "measured regimes: " + t;
 }
 
 // How the findings are judged: from the replicates' own spread, or, with one run per case,
@@ -176,11 +177,22 @@ struct Judge {
       if (same(c.rpm, rpm) && same(c.volumeRatio, ratio)) return &c;
     return nullptr;
   }
-  // Cases grouped by volume ratio (by rpm when byRpm), keys rounded against float noise.
-  std::map<long long, std::vector<const CaseSummary*>> groups(bool byRpm) const {
-    std::map<long long, std::vector<const CaseSummary*>> g;
-    for (const auto& c : cases) g[std::llround((byRpm ? c.rpm : c.volumeRatio) * 1e6)].push_back(&c);
-    return g;
+  // The cases in a regime group, by volume ratio (by rpm when byRpm; keys rounded against float
+  // noise), each group sorted along the other key; groups of fewer than minCases left out.
+  std::vector<std::vector<const CaseSummary*>> groupsIn(bool byRpm, bool (*inGroup)(const std::string&),
+                                                      std::size_t minCases) const {
+    std::map<long long, std::vector<const CaseSummary*>> byKey;
+    for (const auto& c : cases)
+      if (inGroup(c.regime)) byKey[std::llround((byRpm ? c.rpm : c.volumeRatio) * 1e6)].push_back(&c);
+    std::vector<std::vector<const CaseSummary*>> out;
+    for (auto& [key, g] : byKey) {
+      if (g.size() < minCases) continue;
+      std::sort(g.begin(), g.end(), [byRpm](auto a, auto b) {
+        return byRpm ? a->volumeRatio < b->volumeRatio : a->rpm < b->rpm;
+      });
+      out.push_back(g);
+    }
+    return out;
   }
 };
 
@@ -200,12 +212,7 @@ Finding findingSpeedTrend(const Judge& j) {
   std::vector<Outcome> outcomes;
   std::vector<const CaseSummary*> used;
   std::string ev;
-  for (auto& [key, group] : j.groups(false)) {
-    std::vector<const CaseSummary*> g;
-    for (auto* c : group)
-      if (flowing(c->regime)) g.push_back(c);
-    if (g.size() < 3) continue;
-    std::sort(g.begin(), g.end(), [](auto a, auto b) { return a->rpm < b->rpm; });
+  for (const auto& g : j.groupsIn(false, flowing, 3)) {
     std::vector<double> x, y;
     for (auto* c : g)
       for (const RunSummary* r : c->runs) {
@@ -241,12 +248,7 @@ Finding findingCataractingRatio(const Judge& j) {
   std::vector<Outcome> outcomes;
   std::vector<const CaseSummary*> used;
   std::string ev;
-  for (auto& [key, group] : j.groups(true)) {
-    std::vector<const CaseSummary*> g;
-    for (auto* c : group)
-      if (c->regime == "cataracting") g.push_back(c);
-    if (g.size() < 2) continue;
-    std::sort(g.begin(), g.end(), [](auto a, auto b) { return a->volumeRatio < b->volumeRatio; });
+  for (const auto& g : j.groupsIn(true, cataracting, 2)) {
     std::vector<double> x, y;
     std::string list;
     for (auto* c : g) {
@@ -281,12 +283,7 @@ Finding findingFlowingRatio(const Judge& j) {
   std::vector<Outcome> outcomes;
   std::vector<const CaseSummary*> used;
   std::string ev;
-  for (auto& [key, group] : j.groups(true)) {
-    std::vector<const CaseSummary*> g;
-    for (auto* c : group)
-      if (flowing(c->regime)) g.push_back(c);
-    if (g.size() < 2) continue;
-    std::sort(g.begin(), g.end(), [](auto a, auto b) { return a->volumeRatio < b->volumeRatio; });
+  for (const auto& g : j.groupsIn(true, flowing, 2)) {
     double sum = 0;
     int n = 0;
     for (auto* c : g)
@@ -369,14 +366,17 @@ Judge judgeFor(std::span<const RunSummary> runs, const NoiseFloor& floor) {
   return j;
 }
 
-}  // namespace
-
-std::vector<Finding> paperFindings(std::span<const RunSummary> runs, const NoiseFloor& floor) {
-  const Judge j = judgeFor(runs, floor);
+std::vector<Finding> findingsOf(const Judge& j) {
   return {findingSpeedTrend(j),
           findingRadialSign(j, 80, -1, "Reverse segregation (small beads at the periphery) at 80 rpm, volume ratio 1."),
           findingRadialSign(j, 56, +1, "No reverse segregation at 56 rpm, volume ratio 1 (small beads stay in the core)."),
           findingCataractingRatio(j), findingFlowingRatio(j), findingSteadyState(j)};
+}
+
+}  // namespace
+
+std::vector<Finding> paperFindings(std::span<const RunSummary> runs, const NoiseFloor& floor) {
+  return findingsOf(judgeFor(runs, floor));
 }
 
 namespace {
@@ -432,7 +432,7 @@ void writePaperComparison(std::ostream& out, std::span<const RunSummary> runs, c
         << fmt(pooledSd(j.cases, "repose_angle_deg"), "%.2f") << " deg.\n\n";
   }
   out << "## The paper's findings\n\n| finding | verdict | evidence |\n|---|---|---|\n";
-  for (const Finding& f : paperFindings(runs, floor))
+  for (const Finding& f : findingsOf(j))
     out << "| " << f.claim << " | " << f.verdict << " | " << f.evidence << " |\n";
 }
 
