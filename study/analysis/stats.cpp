@@ -1,5 +1,7 @@
 #include "study/analysis/stats.h"
 
+#include "study/analysis/series.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -20,17 +22,13 @@ std::vector<double> finite(std::span<const double> v) {
   return out;
 }
 
-double mean(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v) s += x;
-  return v.empty() ? kNaN : s / static_cast<double>(v.size());
-}
+// Of values already filtered by finite(): seriesStats (series.h) gives both, NaN when empty.
+double mean(const std::vector<double>& v) { return seriesStats(v).mean; }
 
-double variance(const std::vector<double>& v, double m) {
-  if (v.size() < 2) return kNaN;
-  double s = 0;
-  for (double x : v) s += (x - m) * (x - m);
-  return s / static_cast<double>(v.size() - 1);
+double variance(const std::vector<double>& v) {
+  if (v.size() < 2) return kNaN;  // seriesStats says 0 for one value; no spread is known
+  const double sd = seriesStats(v).stddev;
+  return sd * sd;
 }
 
 void requireLevel(double level) {
@@ -102,7 +100,7 @@ Interval meanInterval(std::span<const double> values, double level) {
   Interval r;
   r.n = static_cast<int>(v.size());
   r.value = mean(v);
-  r.sd = std::sqrt(variance(v, r.value));
+  r.sd = std::sqrt(variance(v));
   r.df = r.n >= 2 ? r.n - 1 : kNaN;
   if (r.n < 2) {
     r.low = r.high = kNaN;
@@ -123,7 +121,7 @@ Interval bootstrapMeanInterval(std::span<const double> values, double level, int
   Interval r;
   r.n = static_cast<int>(v.size());
   r.value = mean(v);
-  r.sd = std::sqrt(variance(v, r.value));
+  r.sd = std::sqrt(variance(v));
   r.df = kNaN;
   if (r.n < 2) {
     r.low = r.high = kNaN;
@@ -159,7 +157,7 @@ Interval differenceInterval(std::span<const double> a, std::span<const double> b
   r.sd = kNaN;
   r.low = r.high = r.df = kNaN;
   if (va.size() < 2 || vb.size() < 2) return r;
-  const double qa = variance(va, ma) / va.size(), qb = variance(vb, mb) / vb.size();
+  const double qa = variance(va) / va.size(), qb = variance(vb) / vb.size();
   const double se = std::sqrt(qa + qb);
   if (!(se > 0)) {  // no spread in either group: the difference is exact
     r.low = r.high = r.value;
