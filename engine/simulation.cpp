@@ -958,6 +958,7 @@ struct Simulation::Impl {
   //     sum is formed in the same order as a plain loop over the list would form it.
   template <bool PerPair, bool Update>
   void pairSlab(int s, PairBuffers& b) {
+    if (slabBegin[s] == slabBegin[s + 1]) return;  // also: no particles, kin.data() null
     const double overlapFraction = params.integration.maxOverlapFraction;
     std::int32_t* slotK = b.k.data();
     std::int32_t* slotI = b.i.data();

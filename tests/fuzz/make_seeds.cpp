@@ -42,6 +42,7 @@ void addBeads(Simulation& sim, int count) {
 }
 
 void checkpoints(const fs::path& dir) {
+  writeBytes(dir / "empty.ckpt", Simulation(fuzz::checkpointParams()).checkpoint());  // no particles
   Simulation sim(fuzz::checkpointParams());
   addBeads(sim, 24);
   writeBytes(dir / "fresh.ckpt", sim.checkpoint());  // no neighbour list yet
