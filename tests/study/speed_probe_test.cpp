@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "study/plan.h"
+#include "study/speed_probe.h"
 #include "study/runner.h"
 #include "test_util.h"
 
@@ -102,6 +103,92 @@ TEST(SpeedProbe, ReplicatesOfACaseShareTheirMeanRate) {
       EXPECT_NEAR(a.cost.runSeconds.at(r->id), work / mean, 1e-12 * work / mean) << r->label;
     }
   }
+}
+
+// A drum larger than the probe's: its bed gets a size probe, and its runs'
+// stored rates are their own probe's times the size probe's ratio (both printed).
+TEST(SpeedProbe, ALargerBedScalesItsRunsBySizeProbe) {
+  ScratchDir d("speed_probe_size");
+  writeText(d.file("p.yaml"),
+            "study: p\ndrum: {radius_m: 0.03, length_m: 0.003}\nintegration: {threads: 1, max_overlap_fraction: 0.5}\n"
+            "fill: {seed: 3, max_settle_time_s: 0.05}\nrun: {revolutions: 0.1, frames_per_revolution: 10}\n"
+            "matrix:\n  drum.rpm: [20]\n");
+  PlanOptions opt;
+  opt.drumsegPath = "/bin/false";
+  opt.jobs = 1;
+  std::ostringstream log;
+  const PlanResult a = planStudy(d.file("p.yaml"), d.path() / "out", opt, log);
+  const std::string text = log.str();
+  ASSERT_NE(text.find("probe beds along the axis"), std::string::npos) << text;
+  const double factor = std::stod(text.substr(text.find(" as one bed: x ") + 15));
+  const auto rateAt = text.find(" rpm, ", text.find("speed probe "));
+  ASSERT_NE(rateAt, std::string::npos) << text;
+  const double probe = std::stod(text.substr(rateAt + 6));
+  EXPECT_GT(factor, 0.2);
+  EXPECT_LT(factor, 2.0);
+  const RunSpec& r = a.study.runs.front();
+  EXPECT_NEAR(storedRate(readText((a.outDir / "engine_speed.txt").string()), r), probe * factor,
+              1e-5 * probe * factor);  // the log prints 6 digits
+}
+
+// The probe drum is the run's drum scaled down with gravity scaled up: Froude number, speed
+// omega R and bottom weight g R are the run's (closed forms), up to 20 mm nothing changes.
+TEST(SpeedProbe, ProbeDrumKeepsFroudeSpeedAndWeight) {
+  RunSpec run;
+  run.sim.drum.radius_m = 0.1;
+  run.sim.drum.rpm = 56;
+  const SimParams p = probeParams(run);
+  const double g = run.sim.integration.gravity_mps2, gp = p.integration.gravity_mps2;
+  const double w = run.sim.drum.rpm, wp = probeRpm(run, p);
+  EXPECT_DOUBLE_EQ(p.drum.radius_m, 0.02);
+  EXPECT_NEAR(wp * wp * p.drum.radius_m / gp, w * w * 0.1 / g, 1e-12 * w * w * 0.1 / g);  // Froude
+  EXPECT_NEAR(wp * p.drum.radius_m, w * 0.1, 1e-12 * w * 0.1);                             // omega R
+  EXPECT_NEAR(gp * p.drum.radius_m, g * 0.1, 1e-12 * g * 0.1);                             // g R
+  EXPECT_EQ(p.integration.threads, 1);
+  run.sim.drum.radius_m = 0.015;
+  EXPECT_DOUBLE_EQ(probeParams(run).integration.gravity_mps2, g);
+  EXPECT_DOUBLE_EQ(probeRpm(run, probeParams(run)), 56.0);
+}
+
+TEST(SpeedProbe, SizeProbeTilesToTheRunsBeadCount) {
+  EXPECT_EQ(probeTiles(100, 100), 1);
+  EXPECT_EQ(probeTiles(150, 100), 1);   // up to 1.5 probe beds: the probe bed stands for it
+  EXPECT_EQ(probeTiles(151, 100), 2);
+  EXPECT_EQ(probeTiles(161289, 6450), 25);
+  EXPECT_EQ(probeTiles(5, 0), 1);
+}
+
+// k copies along the axis: copy j is the bed shifted by (j - (k - 1) / 2) L, in a drum k L long,
+// radii, species and velocities kept; the copies touch nothing new, so it steps healthily.
+TEST(SpeedProbe, AxialTilesRepeatTheBedAlongTheAxis) {
+  SimParams p;
+  p.drum.radius_m = 0.01;
+  p.drum.length_m = 0.004;
+  p.big = {1.6e-3, 2.0e-3};
+  p.small = {0.8e-3, 0.9e-3};
+  p.integration.threads = 1;
+  Simulation bed(p);
+  bed.addParticle({0.0, -0.008, 0.0011}, 0.9e-3, Species::Big, {0.01, 0.0, 0.0});
+  bed.addParticle({0.002, -0.008, -0.0015}, 0.42e-3, Species::Small);
+  bed.addParticle({-0.002, -0.007, 0.0}, 0.42e-3, Species::Small);
+  const Simulation tiled = axialTiles(bed, 3);
+  EXPECT_DOUBLE_EQ(tiled.params().drum.length_m, 3 * 0.004);
+  FrameState one, three;
+  bed.copyState(one);
+  tiled.copyState(three);
+  ASSERT_EQ(three.size(), 3 * one.size());
+  for (int j = 0; j < 3; ++j)
+    for (std::size_t i = 0; i < one.size(); ++i) {
+      const std::size_t k = j * one.size() + i;
+      EXPECT_DOUBLE_EQ(three.position[k].z(), one.position[i].z() + (j - 1) * 0.004);
+      EXPECT_DOUBLE_EQ(three.position[k].x(), one.position[i].x());
+      EXPECT_DOUBLE_EQ(three.radius_m[k], one.radius_m[i]);
+      EXPECT_EQ(three.species[k], one.species[i]);
+      EXPECT_EQ(three.velocity[k], one.velocity[i]);
+    }
+  Simulation stepped = axialTiles(bed, 3);
+  EXPECT_TRUE(stepped.step(100).ok());
+  EXPECT_THROW(axialTiles(bed, 0), std::invalid_argument);
 }
 
 }  // namespace
