@@ -27,10 +27,10 @@ contact:
 integration:
   dt_s: 2.0e-5
   threads: 0           # all cores for each run (bitwise reproducible for a fixed count)
-  # The 100 mm-deep bed on kn = 80 N/m presses beads a quarter of a small radius deep at rest
-  # (studies/validation_d200.yaml's runs stopped at 0.25 at their first steps); half a radius
-  # still stops a blow-up.
-  max_overlap_fraction: 0.5
+  # The 100 mm-deep bed on kn = 80 N/m presses beads a quarter of a small radius deep at rest,
+  # and cataracting impacts at 56 and 80 rpm by more than half (studies/validation_d200.yaml's
+  # runs stopped at 0.51 and 0.53 under a limit of 0.5); 0.9 still stops a blow-up.
+  max_overlap_fraction: 0.9
 
 fill:
   fill_fraction: 0.5

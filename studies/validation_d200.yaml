@@ -27,10 +27,12 @@ contact:
 integration:
   dt_s: 2.0e-5
   threads: 1           # one core per run: make -j2 runs the two runs side by side
-  # A bed 100 mm deep on kn = 80 N/m: force chains at the bottom press beads into each other and
-  # the cylinder by a quarter of a small radius at rest (the paper drum's runs stopped at 0.25
-  # at their first steps); half a radius still stops a blow-up.
-  max_overlap_fraction: 0.5
+  # kn = 80 N/m is what the paper's time step allows (dt = 1/10 of the collision period) and it
+  # is soft for this drum: a bed 100 mm deep presses beads into each other by a quarter of a
+  # small radius at rest, and the first cataracting impacts at 56 and 80 rpm press them by more
+  # than half (0.51 and 0.53 measured, where a limit of 0.5 stopped both runs at 0.3 revolution).
+  # 0.9 still stops a blow-up before two beads could pass through each other.
+  max_overlap_fraction: 0.9
 
 fill:
   fill_fraction: 0.5
