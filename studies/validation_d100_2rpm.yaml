@@ -1,9 +1,10 @@
 # studies/validation_d100_2rpm.yaml: the slow-speed repose angle (paper: 33.5 deg simulated, 34.5
 # measured at 2 rpm) in a D x L = 100 x 10 mm drum (~37k beads) at the Froude-matched speed
-# (2 x sqrt(0.1 / 0.05) = 2.83 rpm), volume ratio 1, for 0.5 revolution: past the first
-# avalanche, the dynamic angle averaged over the last 0.25 revolution. Part of `make validation`.
+# (2 x sqrt(0.1 / 0.05) = 2.83 rpm), volume ratio 1, for 0.35 revolution: past the first
+# avalanche (at about 0.1 revolution from the flat settled bed), the dynamic angle averaged over
+# the last 0.2 revolution. Part of `make validation`.
 study: validation_d100_2rpm
-description: "100 x 10 mm drum, 2 paper rpm (Froude-matched), ratio 1, 0.5 revolution"
+description: "100 x 10 mm drum, 2 paper rpm (Froude-matched), ratio 1, 0.35 revolution"
 
 drum:
   radius_m: 0.05
@@ -27,9 +28,8 @@ contact:
 integration:
   dt_s: 2.0e-5
   threads: 1           # one core per run: make -j2 runs the two runs side by side
-  # A bed 100 mm deep on kn = 80 N/m: force chains at the bottom press beads into each other and
-  # the cylinder by a quarter of a small radius at rest (the paper drum's runs stopped at 0.25
-  # at their first steps); half a radius still stops a blow-up.
+  # The bed is half as deep as the paper drum's, where kn = 80 N/m pressed the bottom beads a
+  # quarter of a small radius at rest; half a radius still stops a blow-up.
   max_overlap_fraction: 0.5
 
 fill:
@@ -39,13 +39,13 @@ fill:
   max_settle_time_s: 1.0
 
 run:
-  revolutions: 0.5
+  revolutions: 0.35
   frames_per_revolution: 40
   checkpoint_every_revolutions: 0.05
 
 analysis:
   cell_size_m: 0.005
-  steady_state_revolutions: 0.25
+  steady_state_revolutions: 0.2
 
 matrix:
   drum.paper_rpm: [2]

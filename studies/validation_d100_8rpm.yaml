@@ -1,8 +1,9 @@
 # studies/validation_d100_8rpm.yaml: the same 100 x 10 mm drum at a cascading speed (8 paper rpm,
-# Froude-matched: 11.3 rpm), volume ratio 1, 2 revolutions: the reduced study's trend of index,
-# repose angle and radial core against a thicker, larger drum. Part of `make validation`.
+# Froude-matched: 11.3 rpm), volume ratio 1, 1.5 revolutions (the last 0.5 averaged): the
+# reduced study's trend of index, repose angle and radial core against a thicker, larger drum.
+# Part of `make validation`.
 study: validation_d100_8rpm
-description: "100 x 10 mm drum, 8 paper rpm (Froude-matched), ratio 1, 2 revolutions"
+description: "100 x 10 mm drum, 8 paper rpm (Froude-matched), ratio 1, 1.5 revolutions"
 
 drum:
   radius_m: 0.05
@@ -26,9 +27,8 @@ contact:
 integration:
   dt_s: 2.0e-5
   threads: 1           # one core per run: make -j2 runs the two runs side by side
-  # A bed 100 mm deep on kn = 80 N/m: force chains at the bottom press beads into each other and
-  # the cylinder by a quarter of a small radius at rest (the paper drum's runs stopped at 0.25
-  # at their first steps); half a radius still stops a blow-up.
+  # The bed is half as deep as the paper drum's, where kn = 80 N/m pressed the bottom beads a
+  # quarter of a small radius at rest; half a radius still stops a blow-up.
   max_overlap_fraction: 0.5
 
 fill:
@@ -38,13 +38,13 @@ fill:
   max_settle_time_s: 1.0
 
 run:
-  revolutions: 2
+  revolutions: 1.5
   frames_per_revolution: 12
   checkpoint_every_revolutions: 0.25
 
 analysis:
   cell_size_m: 0.005
-  steady_state_revolutions: 1
+  steady_state_revolutions: 0.5
 
 matrix:
   drum.paper_rpm: [8]

@@ -462,6 +462,10 @@ TEST(StudyConfig, ValidationStudiesAreThePaperScaleCases) {
     EXPECT_EQ(r.sim.drum.radius_m, 0.05) << name;
     EXPECT_EQ(r.sim.drum.length_m, 0.01) << name;
     EXPECT_NEAR(r.sim.drum.rpm, paperRpm * std::sqrt(2.0), 1e-9) << name;  // the paper drum's Froude number
+    // Averaged over at least 0.2 revolution, after the first avalanche (~0.1 revolution in).
+    const double window = std::stod(r.analysis.at("steady_state_revolutions"));
+    EXPECT_GE(window, 0.2) << name;
+    EXPECT_GE(r.run.revolutions - window, 0.15 - 1e-9) << name;
   }
   const StudySpec t = load("validation_thickness");
   std::set<double> lengths;
