@@ -2,6 +2,9 @@
 # analysis/ and imaging/ are parts of the one drumseg_study library.
 file(GLOB STUDY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER STUDY_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+# figures/: the figure set's context, its figures by family, and their registry.
+file(GLOB FIGURE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/figures/*.cpp)
+list(APPEND STUDY_SOURCES ${FIGURE_SOURCES})
 file(GLOB ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/*.cpp)
 file(GLOB IMAGING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/imaging/*.cpp)
 

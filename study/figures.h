@@ -20,8 +20,20 @@ struct FigureSetResult {
   int runsAnalysed = 0, runsMissing = 0;
 };
 
+// Every figure of the set (study/figures/registry.cpp) whose runs exist is drawn, in the
+// registry's order, and listed with its caption in DIR/figures/index.html.
 FigureSetResult makeFigureSet(const StudySpec& study, const std::filesystem::path& outDir,
                               std::ostream& log);
+
+// A figure of the set: the registry entry it comes from, its file (relative to DIR/figures) and
+// its caption.
+struct FigureListing {
+  std::string kind, file, caption;
+};
+// The figures makeFigureSet makes from DIR's runs, in the order of index.html; draws none.
+std::vector<FigureListing> listFigureSet(const StudySpec& study, const std::filesystem::path& outDir);
+// The registry's entries by name (a file name, "<rpm>" where a speed goes), in its order.
+std::vector<std::string> figureKinds();
 
 // `drumseg figures STUDY.yaml [--out DIR]`.
 int figuresCommand(const std::vector<std::string>& args);

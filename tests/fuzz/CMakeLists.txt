@@ -6,6 +6,8 @@
 # the analysis and the renderer's scenes are not linked, nor instrumented beyond compiling).
 file(GLOB FUZZ_READER_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/study/*.cpp)
 list(FILTER FUZZ_READER_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+file(GLOB FUZZ_FIGURE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/study/figures/*.cpp)
+list(APPEND FUZZ_READER_SOURCES ${FUZZ_FIGURE_SOURCES})
 list(APPEND FUZZ_READER_SOURCES ${PROJECT_SOURCE_DIR}/render/image_io.cpp)
 add_library(drumseg_fuzz_readers STATIC ${FUZZ_READER_SOURCES} fuzz_entries.cpp)
 target_include_directories(drumseg_fuzz_readers PUBLIC ${PROJECT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})

@@ -4,6 +4,7 @@
 // and the physics the paper reports at the two ends of the speed range.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -16,6 +17,7 @@
 
 #include "study/analyze.h"
 #include "study/config.h"
+#include "study/figures.h"
 #include "study/run_file.h"
 #include "study/runner.h"
 
@@ -151,22 +153,27 @@ TEST(EndToEnd, CiStudyGivesRunsAnalysesFiguresAndThePapersTrends) {
   const std::string comparison = slurp(out / "paper_comparison.md");
   checkVerdicts(comparison);
   EXPECT_NE(comparison.find("Image analysis validation"), std::string::npos);
+  // The figure set: every figure of the registry applies to ci.yaml (two speeds, two volume
+  // ratios), and each of its files is drawn and listed in index.html.
   const fs::path figs = out / "figures";
-  for (const char* f : {"fig05_sun_pattern.png", "fig06_steady_states.png",
-                        "fig06_bulk_midplane.png", "fig07_reverse_segregation.png",
-                        "fig08_index_vs_revolutions.png", "fig09_all_speeds.png",
-                        "fig10_velocity_4rpm.png", "fig10_velocity_56rpm.png",
-                        "fig11_velocity_profiles.png", "fig12_granular_temperature.png",
-                        "fig13_volume_ratios.png", "fig14_volume_ratios_56rpm.png",
-                        "fig15c_granular_temperature_56rpm.png", "repose_angle_vs_rpm.png",
-                        "final_index_vs_rpm.png", "radial_segregation_vs_rpm.png",
-                        "photo_validation.png", "index.html", ".done"}) {
-    EXPECT_TRUE(fs::exists(figs / f)) << f;
-    if (fs::exists(figs / f) && std::string(f).ends_with(".png")) {
-      EXPECT_GT(fs::file_size(figs / f), 10000u) << f;
-      EXPECT_NE(slurp(figs / "index.html").find(f), std::string::npos) << f;
+  const std::vector<FigureListing> listed = listFigureSet(spec, out);
+  std::set<std::string> kindsListed;
+  for (const FigureListing& f : listed) kindsListed.insert(f.kind);
+  for (const std::string& kind : figureKinds()) EXPECT_TRUE(kindsListed.count(kind)) << kind;
+  EXPECT_GE(listed.size(), 19u);  // 16 figures, Figs. 10 and 15(c) at both speeds
+  const std::string index = slurp(figs / "index.html");
+  for (const FigureListing& f : listed) {
+    EXPECT_TRUE(fs::exists(figs / f.file)) << f.file;
+    if (fs::exists(figs / f.file)) {
+      EXPECT_GT(fs::file_size(figs / f.file), 10000u) << f.file;
     }
+    EXPECT_NE(index.find(std::string("src=\"") + f.file + "\""), std::string::npos) << f.file;
   }
+  // The names the registry forms from ci.yaml's speeds (4 and 56 rpm).
+  for (const char* f : {"fig10_velocity_4rpm.png", "fig10_velocity_56rpm.png",
+                        "fig14_volume_ratios_56rpm.png", "fig15c_granular_temperature_56rpm.png"})
+    EXPECT_TRUE(std::any_of(listed.begin(), listed.end(), [&](auto& l) { return l.file == f; })) << f;
+  for (const char* f : {"index.html", ".done"}) EXPECT_TRUE(fs::exists(figs / f)) << f;
 
   // make again: everything is up to date, nothing reruns.
   const std::string again = cat({"make --no-print-directory -q -f ", q(out / "study.mk"), " outputs"});

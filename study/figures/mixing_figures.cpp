@@ -1,0 +1,153 @@
+// The mixing index against revolutions: Fig. 8 (a panel per speed, with the image analysis of
+// photo-like renders as the paper's experimental symbols), Fig. 9 (every speed, the reference
+// volume ratio) and Fig. 13 (every speed, the other volume ratios).
+#include <algorithm>
+#include <cmath>
+
+#include "render/chart.h"
+#include "study/figures/figure_set.h"
+
+namespace drumseg::study::figures {
+namespace fs = std::filesystem;
+
+namespace {
+
+// The weighted Lacey index of photo-like renders of up to 8 frames of run e, spread over it.
+render::Series imageIndexSeries(const RunEntry& e) {
+  RunFileReader reader(e.runH5().string());
+  const std::size_t frames = reader.frameCount();
+  const std::size_t points = std::min<std::size_t>(8, frames);
+  render::Series img("image analysis of renders", {}, {});
+  img.colour = paletteColour(1);
+  img.line = false;
+  img.markers = true;
+  auto opts = photoOptionsFor(e);
+  opts.subImages = 0;
+  for (std::size_t k = 0; k < points; ++k) {
+    const std::size_t f = points > 1 ? k * (frames - 1) / (points - 1) : 0;
+    std::vector<Eigen::Vector3d> pos;
+    std::vector<double> d;
+    std::vector<std::uint8_t> small;
+    frameArrays(reader, f, pos, d, small);
+    try {
+      const auto v = imaging::validatePhotoMethod(pos, d, small, e.a.radius_m, e.a.length_m, opts);
+      img.x.push_back(reader.frameRevolutions(f));
+      img.y.push_back(v.imageIndex.weightedLacey);
+    } catch (const std::exception&) {
+      // A frame without front beads of both species has no image index.
+    }
+  }
+  return img;
+}
+
+// A panel of Fig. 8: run e's bulk and surface index against revolutions, and the image analysis.
+render::ChartPanel indexPanel(const RunEntry& e) {
+  const analysis::RunSummary& s = e.a.summary;
+  render::ChartPanel panel;
+  panel.title = rpmText(e.paperRpm()) + ", ratio " + ratioText(e.ratio()) + " (" + s.regime + ")";
+  panel.x.title = "revolutions";
+  panel.y.title = "weighted Lacey index M";
+  panel.y.min = 0;
+  // The index rises from the mixed bed: the lower right of the panel stays clear.
+  panel.legendCorner = render::ChartPanel::LegendCorner::BottomRight;
+  render::Series bulk("bulk (all beads)", e.a.revolutions, e.a.weightedBulk);
+  bulk.colour = paletteColour(0);
+  render::Series surf("surface (front layer)", e.a.revolutions, e.a.weightedSurface);
+  surf.colour = paletteColour(0);
+  surf.dashed = true;
+  panel.series = {bulk, surf};
+  // Image analysis of photo-like renders of some frames, as the paper's experimental points.
+  render::Series img = imageIndexSeries(e);
+  if (!img.x.empty()) panel.series.push_back(img);
+  return panel;
+}
+
+// The bulk index against revolutions, a line per run of `list` (a speed each): the mean over the
+// replicates of its case frame by frame, the band their range.
+render::ChartPanel allSpeedsPanel(const FigureContext& c, const std::vector<const RunEntry*>& list,
+                                  const std::string& title) {
+  render::ChartPanel panel;
+  panel.title = title;
+  panel.x.title = "revolutions";
+  panel.y.title = "weighted Lacey index M (bulk)";
+  panel.y.min = 0;
+  // A line per speed over the whole plot: the legend beside it hides none.
+  panel.legendCorner = render::ChartPanel::LegendCorner::OutsideRight;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    // The case's replicates frame by frame (same schedule): their mean, the band their range.
+    const std::vector<double>& x = list[k]->a.revolutions;
+    render::Series s(rpmText(list[k]->paperRpm()), x, std::vector<double>(x.size(), 0.0));
+    s.low.assign(x.size(), kNaN);
+    s.high.assign(x.size(), kNaN);
+    std::vector<int> count(x.size(), 0);
+    for (auto* e : c.done) {
+      if (e->spec->caseLabel != list[k]->spec->caseLabel) continue;
+      for (std::size_t i = 0; i < x.size() && i < e->a.weightedBulk.size(); ++i) {
+        const double m = e->a.weightedBulk[i];
+        s.y[i] += m;
+        ++count[i];
+        s.low[i] = std::isnan(s.low[i]) ? m : std::min(s.low[i], m);
+        s.high[i] = std::isnan(s.high[i]) ? m : std::max(s.high[i], m);
+      }
+    }
+    for (std::size_t i = 0; i < x.size(); ++i) s.y[i] = count[i] ? s.y[i] / count[i] : kNaN;
+    if (c.replicates <= 1) s.low.clear(), s.high.clear();
+    s.colour = paletteColour(k);
+    panel.series.push_back(s);
+  }
+  return panel;
+}
+
+}  // namespace
+
+std::vector<FigureFile> indexVsRevolutions(FigureContext& c) {
+  const std::string ratio = ratioText(c.refRatio);
+  return {{"fig08_index_vs_revolutions.png",
+           "Fig. 8: weighted Lacey index M (eq. 8; 0 = mixed) against revolutions at volume "
+           "ratio " + ratio + ", one panel per speed: bulk solid, front-plate "
+           "surface dashed, symbols: the paper's image analysis applied to photo-like renders "
+           "of our frames (the paper's symbols are experiments)." + c.speedNote,
+           [&c, ratio](render::OffscreenContext& gl, const fs::path& p) {
+             std::vector<render::ChartPanel> panels;
+             for (auto* e : c.ref) panels.push_back(indexPanel(*e));
+             render::ChartLayout layout;
+             layout.columns = std::min<int>(3, static_cast<int>(panels.size()));
+             layout.panelWidth_px = 760;
+             layout.panelHeight_px = 520;
+             layout.title = "Mixing index against revolutions, volume ratio " + ratio;
+             render::writeChartGrid(gl, panels, layout, p);
+           }}};
+}
+
+std::vector<FigureFile> allSpeeds(FigureContext& c) {
+  const std::string ratio = ratioText(c.refRatio);
+  return {{"fig09_all_speeds.png",
+           "Fig. 9: bulk mixing index against revolutions for every speed, volume ratio " + ratio +
+               "." + c.curveNote + c.speedNote,
+           [&c, ratio](render::OffscreenContext& gl, const fs::path& p) {
+             render::writeChart(gl, allSpeedsPanel(c, c.ref, "All speeds, volume ratio " + ratio),
+                                1200, 800, p);
+           }}};
+}
+
+std::vector<FigureFile> volumeRatioCurves(FigureContext& c) {
+  std::vector<render::ChartPanel> panels;
+  std::string which;
+  for (double r : c.ratios) {
+    if (same(r, c.refRatio)) continue;
+    panels.push_back(allSpeedsPanel(c, c.byRatio(r), "Volume ratio " + ratioText(r)));
+    which += (which.empty() ? "" : " and ") + ratioText(r);
+  }
+  return {{"fig13_volume_ratios.png",
+           "Fig. 13: bulk mixing index against revolutions at volume ratios " + which +
+               ", a line per speed." + c.curveNote + c.speedNote,
+           [panels](render::OffscreenContext& gl, const fs::path& p) {
+             render::ChartLayout layout;
+             layout.columns = static_cast<int>(panels.size());
+             layout.panelWidth_px = 900;
+             layout.panelHeight_px = 650;
+             render::writeChartGrid(gl, panels, layout, p);
+           }}};
+}
+
+}  // namespace drumseg::study::figures
