@@ -5,6 +5,9 @@ list(FILTER STUDY_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
 # figures/: the figure set's context, its figures by family, and their registry.
 file(GLOB FIGURE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/figures/*.cpp)
 list(APPEND STUDY_SOURCES ${FIGURE_SOURCES})
+# analysis_steps/: the analysis of a run (analyze.cpp) as a list of steps, one idea a file.
+file(GLOB ANALYSIS_STEP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/analysis_steps/*.cpp)
+list(APPEND STUDY_SOURCES ${ANALYSIS_STEP_SOURCES})
 file(GLOB ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/*.cpp)
 file(GLOB IMAGING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/imaging/*.cpp)
 
