@@ -13,10 +13,10 @@
 // so a bed of more than 1.5 probe beds also gets a size probe: the probe bed turned 2,000 steps
 // and timed 2,000, then repeated along the axis as it moves (velocities kept) to about the run's
 // bead count, in a drum as many times as long, and timed 200 after 200; the ratio of the two
-// rates scales the per-run rates of that bed. For the paper drum (161k beads, 25 probe beds) on
-// this project's 2-core host: x 0.74, and 4.2e6-4.8e6 particle-steps/s per run where the runs
-// went at 4.4e6-5.3e6 (docs/validation.md); without gravity scaling and size probe the
-// estimate was 1.2e7, 2.5x too fast. One fill per bed, one thread per probe.
+// rates scales the per-run rates of that bed. For the paper drum (160,804 beads, 25 probe beds)
+// on this project's 2-core host: x 0.65 and 3.5e6 particle-steps/s per run, where its two runs
+// went at 3.8e6-4.1e6 side by side (README, "On a cluster"); without gravity scaling and size
+// probe the estimate was 1.2e7, 3x too fast. One fill per bed, one thread per probe.
 //
 // `concurrent` probes run at once, as make -jN runs N runs side by side: each is timed while the
 // others step (a probe that finishes early keeps stepping until all are done), so the rate
