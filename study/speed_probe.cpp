@@ -35,15 +35,21 @@ struct ProbeTask {
   std::string line, error;
 };
 
+// A settled probe bed: its checkpoint and its bead count.
+struct ProbeBed {
+  std::vector<std::uint8_t> state;
+  std::size_t beads = 0;
+};
+
 // Settled probe beds, one per bed of the study (serially: settling is not what is timed).
-std::map<std::string, std::vector<std::uint8_t>> settledBeds(const StudySpec& study) {
-  std::map<std::string, std::vector<std::uint8_t>> beds;
+std::map<std::string, ProbeBed> settledBeds(const StudySpec& study) {
+  std::map<std::string, ProbeBed> beds;
   for (const RunSpec* bed : study.beds()) {
     Simulation filled(probeParams(*bed));
     FillParams fill = bed->fill;
     fill.maxSettleTime_s = std::min(fill.maxSettleTime_s, kProbeSettle_s);
     fillDrum(filled, fill);
-    beds[bed->bedId] = filled.checkpoint();
+    beds[bed->bedId] = {filled.checkpoint(), filled.particleCount()};
   }
   return beds;
 }
@@ -152,14 +158,12 @@ std::map<std::string, double> probeRunSpeeds(const StudySpec& study, std::ostrea
   std::map<std::string, std::size_t> sizeTask;  // by bed id
   for (const RunSpec* bed : study.beds()) {      // first: the longest tasks
     const auto [nBig, nSmall] = beadCounts(bed->sim, bed->fill);
-    Simulation probe(probeParams(*bed));
-    probe.restore(beds.at(bed->bedId));
-    const int tiles = probeTiles(static_cast<std::size_t>(nBig + nSmall), probe.particleCount());
+    const int tiles = probeTiles(static_cast<std::size_t>(nBig + nSmall), beds.at(bed->bedId).beads);
     if (tiles == 1) continue;
     sizeTask[bed->bedId] = tasks.size();
-    tasks.push_back({bed, &beds.at(bed->bedId), tiles, 0, 0, {}, {}});
+    tasks.push_back({bed, &beds.at(bed->bedId).state, tiles, 0, 0, {}, {}});
   }
-  for (const RunSpec& run : study.runs) tasks.push_back({&run, &beds.at(run.bedId), 1, 0, 0, {}, {}});
+  for (const RunSpec& run : study.runs) tasks.push_back({&run, &beds.at(run.bedId).state, 1, 0, 0, {}, {}});
   runTasks(tasks, concurrent);
   std::map<std::string, double> rates;
   for (const ProbeTask& t : tasks) {
