@@ -6,8 +6,8 @@
 #   make validation      the paper-scale validation studies (docs/validation.md; ~2 h on 2 cores)
 #   make submit STUDY=... [SUBMIT_FLAGS=...]   the study as Slurm jobs (drumseg submit --slurm)
 #   make bed STUDY=...   only the settled beds of a study
-#   make photo-validation [PHOTO_RUN=run.h5]   the image method on a POV-Ray photo of a run frame
-#                        (docs/photo_validation.md; ~7 min on 2 cores)
+#   make photo-validation [PHOTO_INPUTS=...]   the image method on POV-Ray photos of two settled
+#                        paper-drum beds (docs/photo_validation.md; ~25 min on 2 cores)
 #   make bench           engine speed (particle-steps/s), beside LAMMPS on the same drum
 #   make fuzz            libFuzzer targets (clang, build-fuzz/), FUZZ_SECONDS each (default 60)
 #   make clean           remove build/ (out/ is kept; `make distclean` removes it too)
@@ -75,14 +75,20 @@ validation: build
 study-%:
 	$(MAKE) study STUDY=studies/$*.yaml
 
-# docs/photo_validation.md: the bright-spot method as a user runs it on a POV-Ray photo of the
-# last frame of a paper-size run (default: the 56 rpm run of `make validation`), the paper's
-# accuracy table beside ours and the robustness curves, into out/photo_validation/.
-PHOTO_RUN ?= $(firstword $(wildcard out/validation_d200/runs/paper_rpm56-*/run.h5))
+# docs/photo_validation.md: the bright-spot method as a user runs it on POV-Ray photos of the two
+# settled paper-drum beds of studies/photo_bed.yaml (made here first), pooled as one sample: the
+# paper's accuracy table beside ours and the robustness curves, into out/photo_validation/.
+# PHOTO_INPUTS="a/run.h5 b.bed ..." photographs those instead (a run: its last frame).
+PHOTO_BEDS := out/photo_bed
+PHOTO_INPUTS ?=
 photo-validation: build
 	@.setup/deps.sh photo
-	@test -n "$(PHOTO_RUN)" -a -f "$(PHOTO_RUN)" || { echo "drumseg: no run for the photo validation: make validation (its 56 rpm paper-drum run), or PHOTO_RUN=path/run.h5 (any run, e.g. from make)" >&2; exit 1; }
-	$(DRUMSEG) photo-validate $(PHOTO_RUN) --out out/photo_validation
+ifeq ($(strip $(PHOTO_INPUTS)),)
+	$(MAKE) bed STUDY=studies/photo_bed.yaml
+	$(DRUMSEG) photo-validate $$(sed -n 's|^beds: ||p' $(PHOTO_BEDS)/study.mk | sed 's|$$(D)|$(PHOTO_BEDS)|g') --out out/photo_validation
+else
+	$(DRUMSEG) photo-validate $(PHOTO_INPUTS) --out out/photo_validation
+endif
 
 bench: build
 	@.setup/deps.sh bench

@@ -242,6 +242,22 @@ BedFile readBedFile(const std::string& path) {
 }
 
 fs::path runDirectory(const fs::path& outDir, const std::string& runId) { return outDir / "runs" / runId; }
+
+SettledBed readSettledBed(const std::string& bedPath) {
+  fs::path yaml = bedPath;
+  yaml.replace_extension(".yaml");
+  const RunSpec spec = loadBedFile(yaml.string());
+  const BedFile bed = readBedFile(bedPath);
+  if (bed.bedId != spec.bedId)
+    throw std::runtime_error(bedPath + " holds bed " + bed.bedId + ", but " + yaml.string() + " is bed " + spec.bedId);
+  Simulation sim(bedParams(spec));
+  sim.restore(bed.state);
+  SettledBed out;
+  sim.copyState(out.state);
+  out.drumRadius_m = spec.sim.drum.radius_m;
+  out.drumLength_m = spec.sim.drum.length_m;
+  return out;
+}
 fs::path bedFilePath(const fs::path& outDir, const std::string& bedId) { return outDir / "beds" / (bedId + ".bed"); }
 
 fs::path makeBed(const std::string& bedYamlPath, std::ostream& console) {
@@ -264,7 +280,9 @@ fs::path makeBed(const std::string& bedYamlPath, std::ostream& console) {
   writeBedFile(bedPath.string(), bed);
   std::ostringstream s;
   s << "bed " << spec.bedId << ": settled " << rep.nBig << " big + " << rep.nSmall << " small in "
-    << rep.settleTime_s << " s simulated (" << sim.stepCount() << " steps, " << wall << " s wall); fill fraction "
+    << rep.settleTime_s << " s simulated ("
+    << std::llround(rep.settleTime_s / spec.sim.integration.dt_s)  // levelling restarts the step count
+    << " steps, " << wall << " s wall); fill fraction "
     << rep.fillFraction << " (asked " << spec.fill.fillFraction << "), packing fraction " << rep.packingFraction
     << ", final kinetic energy " << rep.finalKineticEnergy_J << " J per bead";
   log.line(s.str());

@@ -43,6 +43,16 @@ BedFile readBedFile(const std::string& path);                     // checks head
 std::filesystem::path runDirectory(const std::filesystem::path& outDir, const std::string& runId);
 std::filesystem::path bedFilePath(const std::filesystem::path& outDir, const std::string& bedId);
 
+// A settled bed's beads (ids, positions, radii, species; velocities of the settled state) and
+// its drum, from DIR/beds/<bedId>.bed and the <bedId>.yaml beside it: the frame a photo of the
+// bed at rest shows. Throws what readBedFile / loadBedFile / Simulation::restore throw, and
+// std::runtime_error when the two files name different beds.
+struct SettledBed {
+  FrameState state;
+  double drumRadius_m = 0, drumLength_m = 0;
+};
+SettledBed readSettledBed(const std::string& bedPath);
+
 // Makes DIR/beds/<bedId>.bed from DIR/beds/<bedId>.yaml (no-op if it exists). Returns the path.
 std::filesystem::path makeBed(const std::string& bedYamlPath, std::ostream& console);
 

@@ -1,5 +1,6 @@
 #include "study/imaging/photo_validate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -137,22 +138,50 @@ CameraEffects effectFor(const std::string& effect, double parameter) {
   return e;
 }
 
+PooledScore poolScores(std::span<const ScoredPhoto> scores, const ImageMixingOptions& mixing) {
+  PooledScore p;
+  double subImageErrorSum = 0;
+  for (const ScoredPhoto& s : scores) {
+    addCounts(p.whole, s.table.whole);
+    addCounts(p.subImages, s.table.subImageTotals);
+    p.subImagesUsed += s.table.subImagesUsed;
+    subImageErrorSum += s.table.subImageMeanConcentrationError * s.table.subImagesUsed;
+    p.meanVisibleIndexRelativeError += s.visibleIndexRelativeError / scores.size();
+    p.meanVisibleIndexError += s.table.visibleIndexError / scores.size();
+    p.maxVisibleIndexRelativeError = std::max(p.maxVisibleIndexRelativeError, s.visibleIndexRelativeError);
+    p.meanSurfaceIndexRelativeError += s.table.indexRelativeError / scores.size();
+  }
+  if (p.subImagesUsed > 0) p.subImageMeanConcentrationError = subImageErrorSum / p.subImagesUsed;
+  const double cTrue = smallConcentration(p.whole.trueSmall, p.whole.trueBig, mixing);
+  const double cImage = smallConcentration(p.whole.detectedSmall, p.whole.detectedBig, mixing);
+  p.smallConcentrationError = cTrue > 0 ? std::abs(cImage - cTrue) / cTrue : 0.0;
+  return p;
+}
+
 RobustnessPoint robustnessPoint(const std::string& effect, double parameter,
-                                const PovrayPhoto& photo, const BedFrame& frame,
-                                const PhotoValidateOptions& options) {
+                                std::span<const PhotoTile> tiles, const PhotoValidateOptions& options) {
   const CameraEffects e = effectFor(effect, parameter);
-  const render::Image picture = applyCameraEffects(
-      photo.picture, e, effect == "shutter" ? imageVelocity(photo, frame) : std::vector<Eigen::Vector2f>{});
-  const ScoredPhoto s = scorePhoto(picture, photo, frame, options);
   RobustnessPoint r;
   r.effect = effect;
   r.parameter = parameter;
-  r.failure = s.method.failure;
+  std::vector<ScoredPhoto> scores;
+  for (const PhotoTile& t : tiles) {
+    const render::Image picture = applyCameraEffects(
+        t.photo->picture, e,
+        effect == "shutter" ? imageVelocity(*t.photo, *t.frame) : std::vector<Eigen::Vector2f>{});
+    scores.push_back(scorePhoto(picture, *t.photo, *t.frame, options));
+    if (r.failure.empty() && !scores.back().method.failure.empty()) r.failure = scores.back().method.failure;
+  }
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  r.bigRecognition = r.failure.empty() ? s.table.whole.bigRecognition() : nan;
-  r.smallRecognition = r.failure.empty() ? s.table.whole.smallRecognition() : nan;
-  r.visibleIndexError = r.failure.empty() ? s.table.visibleIndexError : nan;
-  r.concentrationError = r.failure.empty() ? s.table.smallConcentrationError : nan;
+  if (!r.failure.empty()) {
+    r.bigRecognition = r.smallRecognition = r.visibleIndexError = r.concentrationError = nan;
+    return r;
+  }
+  const PooledScore p = poolScores(scores, options.mixing);
+  r.bigRecognition = p.whole.bigRecognition();
+  r.smallRecognition = p.whole.smallRecognition();
+  r.visibleIndexError = p.meanVisibleIndexError;
+  r.concentrationError = p.smallConcentrationError;
   return r;
 }
 

@@ -10,6 +10,7 @@
 // over at least half of its disc), at each bead's apparent centre through the front plate.
 #pragma once
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -56,7 +57,29 @@ struct ScoredPhoto {
 ScoredPhoto scorePhoto(const render::Image& picture, const PovrayPhoto& photo,
                        const BedFrame& frame, const PhotoValidateOptions& options);
 
-// One point of a robustness curve: an effect's parameter, the picture made with it, its score.
+// A photo and the frame it shows: one tile of the validation sample.
+struct PhotoTile {
+  const PovrayPhoto* photo = nullptr;
+  const BedFrame* frame = nullptr;
+};
+
+// Several photos scored as one sample, as the paper pooled its 19 sub-images: counts summed over
+// tiles (whole pictures and sub-images), the concentration errors of the pooled counts and over
+// every sub-image of every tile, the index errors per tile (each picture has its own index).
+struct PooledScore {
+  RecognitionCounts whole, subImages;
+  int subImagesUsed = 0;
+  double smallConcentrationError = 0;          // pooled whole-picture counts
+  double subImageMeanConcentrationError = 0;   // mean over all sub-images
+  double meanVisibleIndexRelativeError = 0;    // mean over tiles of |M_img - M_vis| / M_vis
+  double meanVisibleIndexError = 0;            // mean over tiles of |M_img - M_vis|
+  double maxVisibleIndexRelativeError = 0;
+  double meanSurfaceIndexRelativeError = 0;    // mean over tiles of |M_img - M_surface| / M_surface
+};
+PooledScore poolScores(std::span<const ScoredPhoto> scores, const ImageMixingOptions& mixing);
+
+// One point of a robustness curve: an effect's parameter, the pictures made with it, their
+// pooled score.
 struct RobustnessPoint {
   std::string effect;   // noise, defocus, gradient, jpeg, shutter
   double parameter = 0;
@@ -69,7 +92,6 @@ struct RobustnessPoint {
 std::vector<std::pair<std::string, std::vector<double>>> robustnessSweeps();
 CameraEffects effectFor(const std::string& effect, double parameter);
 RobustnessPoint robustnessPoint(const std::string& effect, double parameter,
-                                const PovrayPhoto& photo, const BedFrame& frame,
-                                const PhotoValidateOptions& options);
+                                std::span<const PhotoTile> tiles, const PhotoValidateOptions& options);
 
 }  // namespace drumseg::imaging

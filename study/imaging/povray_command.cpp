@@ -8,12 +8,47 @@
 #include "render/image_io.h"
 #include "study/imaging/cli_args.h"
 #include "study/run_file.h"
+#include "study/runner.h"
 
 namespace drumseg::imaging {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+BedFrame frameOf(const FrameState& s, double drumRadius_m, double drumLength_m) {
+  BedFrame b;
+  b.drumRadius_m = drumRadius_m;
+  b.drumLength_m = drumLength_m;
+  b.position_m = s.position;
+  b.velocity_mps = s.velocity;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    b.diameter_m.push_back(2.0 * s.radius_m[i]);
+    b.isSmall.push_back(s.species[i] == Species::Small ? 1 : 0);
+  }
+  return b;
+}
+
+BedFrame settledBedFrame(const std::string& bedFile, long& frame) {
+  if (frame > 0) {
+    throw std::invalid_argument("--frame: " + std::to_string(frame) + " must be 0 for the settled bed '" +
+                                bedFile + "' (one frame)");
+  }
+  frame = 0;
+  const study::SettledBed bed = study::readSettledBed(bedFile);
+  return frameOf(bed.state, bed.drumRadius_m, bed.drumLength_m);
+}
+
+}  // namespace
+
+std::string frameStem(const std::string& input, long frame) {
+  const fs::path p(input);
+  if (p.extension() == ".bed") return p.stem().string();
+  return p.parent_path().filename().string() + "_frame" + std::to_string(frame);
+}
+
 BedFrame readRunFrame(const std::string& runFile, long& frame) {
+  if (fs::path(runFile).extension() == ".bed") return settledBedFrame(runFile, frame);
   const study::RunFileReader reader(runFile);
   const long frames = static_cast<long>(reader.frameCount());
   if (frame == -1) frame = frames - 1;
@@ -24,16 +59,7 @@ BedFrame readRunFrame(const std::string& runFile, long& frame) {
   }
   FrameState s;
   reader.readFrame(static_cast<std::size_t>(frame), s);
-  BedFrame b;
-  b.drumRadius_m = reader.meta().radius_m;
-  b.drumLength_m = reader.meta().length_m;
-  b.position_m = s.position;
-  b.velocity_mps = s.velocity;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    b.diameter_m.push_back(2.0 * s.radius_m[i]);
-    b.isSmall.push_back(s.species[i] == Species::Small ? 1 : 0);
-  }
-  return b;
+  return frameOf(s, reader.meta().radius_m, reader.meta().length_m);
 }
 
 bool parsePovrayOption(const std::string& key, const std::string& value,
@@ -106,11 +132,11 @@ std::string povrayOptionsUsage() {
 }
 
 std::string povrayUsage() {
-  return "usage: drumseg povray RUN.h5 [--frame K] [--out DIR] [options]\n"
+  return "usage: drumseg povray RUN.h5|BED.bed [--frame K] [--out DIR] [options]\n"
          "  A frame of a run photographed by POV-Ray as the paper's rig would see it (glass\n"
          "  beads, acrylic front plate, steel back plate, an LED panel lamp above the drum),\n"
          "  then optional camera effects. Needs the povray program (Debian: povray).\n"
-         "  --frame K              frame index (default: the last)\n"
+         "  --frame K              frame index (default: the last; a bed has one, 0)\n"
          "  --out DIR              output folder (default .)\n"
          "  --scene-only 1         write the .pov scene only\n" +
          povrayOptionsUsage();
@@ -135,7 +161,7 @@ void writeVisibleCsv(const fs::path& path, const PovrayPhoto& photo, const BedFr
 }  // namespace
 
 RunFrameArgs parseRunFrameArgs(
-    const std::vector<std::string>& args, const std::string& command,
+    const std::vector<std::string>& args, const std::string& command, std::size_t maxInputs,
     const std::function<bool(const std::string&, const std::string&)>& extra) {
   RunFrameArgs a;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -145,8 +171,11 @@ RunFrameArgs parseRunFrameArgs(
       return a;
     }
     if (arg.rfind("--", 0) != 0) {
-      if (!a.runFile.empty()) throw std::invalid_argument("drumseg " + command + ": one RUN.h5 only");
-      a.runFile = arg;
+      if (a.inputs.size() >= maxInputs) {
+        throw std::invalid_argument("drumseg " + command + ": at most " + std::to_string(maxInputs) +
+                                    " RUN.h5 or BED.bed (" + arg + " is one more)");
+      }
+      a.inputs.push_back(arg);
       continue;
     }
     if (i + 1 >= args.size()) throw std::invalid_argument(arg + " needs a value");
@@ -159,13 +188,13 @@ RunFrameArgs parseRunFrameArgs(
       throw std::invalid_argument("unknown option '" + arg + "' (see drumseg " + command + " --help)");
     }
   }
-  if (a.runFile.empty()) throw std::invalid_argument("drumseg " + command + ": no RUN.h5 given");
+  if (a.inputs.empty()) throw std::invalid_argument("drumseg " + command + ": no RUN.h5 or BED.bed given");
   return a;
 }
 
 int povrayCommand(const std::vector<std::string>& args) {
   bool sceneOnly = false;
-  RunFrameArgs a = parseRunFrameArgs(args, "povray", [&](const std::string& key, const std::string& value) {
+  RunFrameArgs a = parseRunFrameArgs(args, "povray", 1, [&](const std::string& key, const std::string& value) {
     if (key != "--scene-only") return false;
     sceneOnly = parseInt(key, value, 0, 1) == 1;
     return true;
@@ -174,15 +203,14 @@ int povrayCommand(const std::vector<std::string>& args) {
     std::cout << povrayUsage();
     return 0;
   }
-  const std::string runFile = a.runFile;
+  const std::string runFile = a.inputs.front();
   const fs::path out = a.out;
   PovrayPhotoOptions& photo = a.photo;
   const CameraEffects& effects = a.effects;
   long frameIndex = a.frame;
   const BedFrame frame = readRunFrame(runFile, frameIndex);
   fs::create_directories(out);
-  const std::string stem =
-      fs::path(runFile).parent_path().filename().string() + "_frame" + std::to_string(frameIndex);
+  const std::string stem = frameStem(runFile, frameIndex);
   if (sceneOnly) {
     const PovrayPhoto scene = povrayPhotoScene(frame, photo);
     writeText(out / (stem + ".pov"), scene.sceneText);

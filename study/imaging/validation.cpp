@@ -25,6 +25,8 @@ bool windowInside(int x0, int y0, int size, const DrumCircle& drum, double r) {
   return true;
 }
 
+}  // namespace
+
 void addCounts(RecognitionCounts& t, const RecognitionCounts& c) {
   t.trueBig += c.trueBig;
   t.trueSmall += c.trueSmall;
@@ -36,8 +38,6 @@ void addCounts(RecognitionCounts& t, const RecognitionCounts& c) {
   t.smallSeenAsBig += c.smallSeenAsBig;
   t.unmatchedDetections += c.unmatchedDetections;
 }
-
-}  // namespace
 
 double smallConcentration(int nSmall, int nBig, const ImageMixingOptions& m) {
   const double vs = nSmall * std::pow(m.smallDiameter_m, 3.0);

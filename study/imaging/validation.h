@@ -67,6 +67,9 @@ struct RecognitionCounts {
   double smallCountRate() const;
 };
 
+// t += c, field by field (pooling windows or pictures).
+void addCounts(RecognitionCounts& t, const RecognitionCounts& c);
+
 struct PhotoValidation {
   DrumCircle drum;                 // where the drum is in the picture (known from the render)
   SpotOptions spotsUsed;           // as given or calibrated
