@@ -14,6 +14,7 @@
 #include "render/image_io.h"
 #include "study/imaging/bright_spots.h"
 #include "study/imaging/cli_args.h"
+#include "study/imaging/validation.h"
 
 namespace drumseg::imaging {
 
@@ -28,6 +29,7 @@ struct Arguments {
   std::optional<int> threshold, bigArea, smallArea;
   int maxArea = 0;
   std::optional<std::array<int, 3>> calibrate;
+  int calibrationSize = 150;  // the paper's sub-image, for the automatic calibration
   ImageMixingOptions mixing;
   render::ReadOptions read;
   fs::path out = ".";
@@ -43,6 +45,29 @@ void checkCellSize(double cell_m, double drumRadius_m, bool given) {
       std::string(given ? "--cell-size-m: " : "--cell-size-m (default): ") + fmt(cell_m) +
       " m must be in [" + fmt(lo) + ", " + fmt(hi) + "] m for the " + fmt(2 * drumRadius_m) +
       " m drum of --drum-radius-m (1 to " + fmt(kMaxCellsAcross) + " cells across it)");
+}
+
+void checkDistinctStems(const std::vector<fs::path>& images) {
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (images[i].stem() == images[j].stem()) {
+        throw std::invalid_argument("images '" + images[j].string() + "' and '" +
+                                    images[i].string() + "' share the name '" +
+                                    images[i].stem().string() +
+                                    "': their outputs would overwrite each other");
+      }
+    }
+  }
+}
+
+std::array<int, 3> parseCalibrationWindow(const std::string& key, const std::string& value) {
+  const auto items = listItems(key, value, 2, 3);
+  const Range corner{0, kMaxPixelCoordinate, false, true, "px"};
+  // calibrateSpots needs a window of 16 px or more.
+  const Range size{16, kMaxPixelCoordinate, false, true, "px"};
+  return {static_cast<int>(parseInRange(key, items[0], corner, "x")),
+          static_cast<int>(parseInRange(key, items[1], corner, "y")),
+          items.size() == 3 ? static_cast<int>(parseInRange(key, items[2], size, "size")) : 150};
 }
 
 Arguments parse(const std::vector<std::string>& args) {
@@ -84,14 +109,9 @@ Arguments parse(const std::vector<std::string>& args) {
     } else if (key == "--max-area") {
       a.maxArea = parseInt(key, value, 0, 100000000);
     } else if (key == "--calibrate") {
-      const auto items = listItems(key, value, 2, 3);
-      const Range corner{0, kMaxPixelCoordinate, false, true, "px"};
-      // calibrateSpots needs a window of 16 px or more.
-      const Range size{16, kMaxPixelCoordinate, false, true, "px"};
-      a.calibrate = std::array<int, 3>{
-          static_cast<int>(parseInRange(key, items[0], corner, "x")),
-          static_cast<int>(parseInRange(key, items[1], corner, "y")),
-          items.size() == 3 ? static_cast<int>(parseInRange(key, items[2], size, "size")) : 150};
+      a.calibrate = parseCalibrationWindow(key, value);
+    } else if (key == "--calibration-size") {
+      a.calibrationSize = parseInt(key, value, 16, 1000000);
     } else if (key == "--cell-size-m") {
       a.mixing.grid.cellSize_m = parseInRange(key, value, {0, 100, true, false, "m"});
       cellSizeGiven = true;
@@ -114,16 +134,7 @@ Arguments parse(const std::vector<std::string>& args) {
   if (!a.help && a.images.empty()) {
     throw std::invalid_argument("drumseg photo: no IMAGE given (see drumseg photo --help)");
   }
-  for (std::size_t i = 0; i < a.images.size(); ++i) {
-    for (std::size_t j = 0; j < i; ++j) {
-      if (a.images[i].stem() == a.images[j].stem()) {
-        throw std::invalid_argument("images '" + a.images[j].string() + "' and '" +
-                                    a.images[i].string() + "' share the name '" +
-                                    a.images[i].stem().string() +
-                                    "': their outputs would overwrite each other");
-      }
-    }
-  }
+  checkDistinctStems(a.images);
   return a;
 }
 
@@ -164,6 +175,180 @@ std::string splitClassesOnTheWholeDrum(const GrayImage& gray, const DrumCircle& 
   }
 }
 
+// Threshold and area classes for one image, where they came from (for the printed line), and
+// the detections they give.
+struct Reading {
+  SpotOptions spots;
+  std::string origin;
+  std::vector<Detection> detections;
+};
+
+void setGivenOptions(const Arguments& a, SpotOptions& spots) {
+  if (a.threshold) spots.threshold = *a.threshold;
+  if (a.bigArea) spots.bigMinArea_px = *a.bigArea;
+  if (a.smallArea) spots.smallMinArea_px = *a.smallArea;
+}
+
+// Given options win over calibrated ones.
+void applyGivenOptions(const Arguments& a, SpotOptions& spots) {
+  setGivenOptions(a, spots);
+  checkSpotOptions(spots);
+}
+
+std::string windowName(int x0, int y0, int size) {
+  return "the " + std::to_string(size) + "x" + std::to_string(size) + " window at (" +
+         std::to_string(x0) + ", " + std::to_string(y0) + ")";
+}
+
+Reading detect(const GrayImage& gray, const DrumCircle& drum, SpotOptions spots,
+               std::string origin) {
+  Reading r{spots, std::move(origin), {}};
+  r.detections = detectBrightSpots(gray, drum, spots);
+  return r;
+}
+
+// --calibrate x,y[,s]: the user's window; a failure there is an error (the user chose it).
+Reading calibrateOnTheGivenWindow(const GrayImage& gray, const DrumCircle& drum,
+                                  const Arguments& a, const SpotOptions& given,
+                                  const fs::path& file) {
+  const auto [x0, y0, size] = *a.calibrate;
+  if (x0 + size > gray.width || y0 + size > gray.height) {
+    throw std::invalid_argument(file.string() + ": --calibrate window (" + std::to_string(x0) +
+                                ", " + std::to_string(y0) + ", size " + std::to_string(size) +
+                                ") leaves the " + std::to_string(gray.width) + "x" +
+                                std::to_string(gray.height) + " px image");
+  }
+  SpotOptions spots;
+  try {
+    spots = calibrateSpots(gray, drum, x0, y0, size, given).options;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(file.string() + ": " + e.what());
+  }
+  applyGivenOptions(a, spots);
+  return detect(gray, drum, spots, "calibrated on " + windowName(x0, y0, size) + " of --calibrate");
+}
+
+// The window is a sample of the bed: its classes are used where the whole drum has both, at
+// least kMinAreasPerClass areas each (the fewest calibrateSpots splits into two sizes). A class
+// the drum lacks means the window's two sizes were not the drum's: on an enlarged picture a
+// 150 px window holds a few highlights, and the pieces its edge cuts off them form a "small" size.
+constexpr int kMinAreasPerClass = 8;
+std::string classTheDrumLacks(const Reading& r) {
+  int big = 0, small = 0;
+  for (const Detection& d : r.detections) (d.beadClass == BeadClass::Small ? small : big)++;
+  if (big >= kMinAreasPerClass && small >= kMinAreasPerClass) return "";
+  return "its big >= " + std::to_string(r.spots.bigMinArea_px) + " px at threshold " +
+         std::to_string(r.spots.threshold) + " reads " + std::to_string(big) + " big and " +
+         std::to_string(small) + " small areas on the whole drum, fewer than " +
+         std::to_string(kMinAreasPerClass) + " of one class";
+}
+
+// checkSpotOptions' message for options out of range (given ones against calibrated ones), or "".
+std::string outOfRange(const SpotOptions& spots) {
+  try {
+    checkSpotOptions(spots);
+    return "";
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+}
+
+// The paper's step 4 done for the user: threshold and classes from the window of the bed with
+// the most texture (calibrateOnBedWindow). Where no window calibrates, the given options
+// contradict it or the drum lacks one of its classes: the fixed threshold and the whole drum's
+// split, saying why.
+Reading calibrateOnTheBed(const GrayImage& gray, const DrumCircle& drum, const Arguments& a,
+                          const SpotOptions& given) {
+  std::string refusal;
+  std::optional<CalibrationWindow> w;
+  try {
+    w = calibrateOnBedWindow(gray, drum, a.calibrationSize, given, WindowRank::Texture);
+  } catch (const std::exception& e) {
+    refusal = std::string("not calibrated: ") + e.what();
+  }
+  if (w) {
+    SpotOptions spots = w->calibration.options;
+    setGivenOptions(a, spots);
+    const std::string window = windowName(w->x0, w->y0, a.calibrationSize);
+    refusal = outOfRange(spots);
+    if (refusal.empty()) {
+      Reading r = detect(gray, drum, spots, "calibrated on " + window);
+      refusal = classTheDrumLacks(r);
+      if (refusal.empty()) return r;
+    }
+    refusal = "the calibration on " + window + " was not used: " + refusal;
+  }
+  SpotOptions spots = given;
+  const std::string split = splitClassesOnTheWholeDrum(gray, drum, spots, !a.smallArea);
+  checkSpotOptions(spots);
+  return detect(gray, drum, spots, split + "; " + refusal);
+}
+
+Reading readBeads(const GrayImage& gray, const DrumCircle& drum, const Arguments& a,
+                  const SpotOptions& given, const fs::path& file) {
+  if (a.calibrate) return calibrateOnTheGivenWindow(gray, drum, a, given, file);
+  if (!a.threshold && !a.bigArea) return calibrateOnTheBed(gray, drum, a, given);
+  SpotOptions spots = given;
+  const std::string origin =
+      a.bigArea ? "given" : splitClassesOnTheWholeDrum(gray, drum, spots, !a.smallArea);
+  return detect(gray, drum, spots, origin);
+}
+
+const char* const kIndexHeader =
+    "image,width_px,height_px,drum_cx_px,drum_cy_px,drum_r_px,threshold,small_area_px,"
+    "big_area_px,big,small,weighted_lacey,lacey,small_fraction,cells_used\n";
+
+// Writes <stem>_detections.csv, <stem>_index.csv and <stem>_annotated.png into `out`, prints
+// the image's line and returns its photo_summary.csv row.
+std::string writeResults(const fs::path& file, const render::Image& image,
+                         const DrumCircle& drum, const Reading& reading,
+                         const ImageMixingOptions& mixing, const fs::path& out) {
+  const std::vector<Detection>& detections = reading.detections;
+  const analysis::MixingResult index = imageMixingIndex(detections, drum, mixing);
+  int nBig = 0, nSmall = 0;
+  std::ostringstream csv;
+  csv << "x_px,y_px,class,area_px,peak_gray\n";
+  for (const Detection& d : detections) {
+    const bool small = d.beadClass == BeadClass::Small;
+    (small ? nSmall : nBig)++;
+    csv << fmt(d.x_px) << ',' << fmt(d.y_px) << ',' << (small ? "small" : "big") << ','
+        << d.area_px << ',' << d.peakGray << '\n';
+  }
+  const std::string stem = file.stem().string();
+  writeText(out / (stem + "_detections.csv"), csv.str());
+  const SpotOptions& spots = reading.spots;
+  std::ostringstream row;
+  row << file.string() << ',' << image.width << ',' << image.height << ','
+      << fmt(drum.centreX_px) << ',' << fmt(drum.centreY_px) << ',' << fmt(drum.radius_px) << ','
+      << spots.threshold << ',' << spots.smallMinArea_px << ',' << spots.bigMinArea_px << ','
+      << nBig << ',' << nSmall << ',' << fmt(index.weightedLacey) << ',' << fmt(index.lacey)
+      << ',' << fmt(index.smallFraction) << ',' << index.cellsUsed << '\n';
+  writeText(out / (stem + "_index.csv"), kIndexHeader + row.str());
+  render::writePng(annotate(image, detections, drum), out / (stem + "_annotated.png"));
+  std::cout << file.string() << ": " << nBig << " big, " << nSmall
+            << " small, weighted Lacey M = " << fmt(index.weightedLacey) << " (Lacey "
+            << fmt(index.lacey) << ", " << index.cellsUsed << " cells, threshold "
+            << spots.threshold << ", big >= " << spots.bigMinArea_px << " px " << reading.origin
+            << ")\n";
+  return row.str();
+}
+
+// Several images share one --drum only if they have the same size (the paper's step 1).
+struct FirstImage {
+  fs::path file;
+  int width = -1, height = -1;
+};
+void checkSameSize(const Arguments& a, const fs::path& file, const render::Image& image,
+                   FirstImage& first) {
+  if (first.width < 0) first = {file, image.width, image.height};
+  if (!a.drum || (image.width == first.width && image.height == first.height)) return;
+  throw std::invalid_argument(
+      file.string() + ": image is " + std::to_string(image.width) + "x" +
+      std::to_string(image.height) + " px but " + first.file.string() + " is " +
+      std::to_string(first.width) + "x" + std::to_string(first.height) +
+      " px; one --drum circle needs images of one size (the paper's step 1)");
+}
+
 }  // namespace
 
 std::string photoUsage() {
@@ -174,15 +359,24 @@ std::string photoUsage() {
          "  --drum cx,cy,r_px     drum centre and inner radius in pixels (default: found from\n"
          "                        the rim)\n"
          "  --drum-radius-m R     drum radius in metres (default 0.1)\n"
-         "  --threshold G         gray level of a bright pixel, 1-255 (default 215)\n"
-         "  --big-area A          bright areas of A px or more are big beads (default: where\n"
-         "                        the picture's brightest areas split in two sizes, if above\n"
-         "                        9; else 9, the paper's at 5.76 px/mm)\n"
-         "  --small-area A        bright areas below A px are noise (default 1; with the\n"
-         "                        split above, a quarter of the median small area)\n"
+         "  Without --threshold, --big-area or --calibrate, the threshold and the big/small\n"
+         "  boundary are calibrated as the paper's step 4 does on a 150x150 px sub-image: on\n"
+         "  the window of the bed inside the drum with the most texture (of the 20 best, the\n"
+         "  first that calibrates), used where its classes read 8 or more areas each on the\n"
+         "  whole drum; else threshold 215 and the whole drum's split below. The printed line\n"
+         "  says where both came from.\n"
+         "  --threshold G         gray level of a bright pixel, 1-255 (default: calibrated,\n"
+         "                        else 215)\n"
+         "  --big-area A          bright areas of A px or more are big beads (default:\n"
+         "                        calibrated; with --threshold, or where the calibration\n"
+         "                        fails, where the drum's brightest areas split in two sizes,\n"
+         "                        if above 9; else 9, the paper's at 5.76 px/mm)\n"
+         "  --small-area A        bright areas below A px are noise (default: calibrated, or\n"
+         "                        a quarter of the median small area of the split; else 1)\n"
          "  --max-area A          bright areas above A px are rejected (default 0 = none)\n"
-         "  --calibrate x,y[,s]   pick threshold and areas from the s x s window (default 150)\n"
-         "                        with upper-left corner x,y of each image\n"
+         "  --calibration-size S  the automatic calibration's window, S x S px (default 150)\n"
+         "  --calibrate x,y[,s]   calibrate on the s x s window (default 150) with upper-left\n"
+         "                        corner x,y of each image instead\n"
          "  --cell-size-m C       mixing-index grid cell (default 0.01)\n"
          "  --min-occupancy N     cells with fewer equivalent small beads are skipped (10)\n"
          "  --d-big-m D           diameter a detected big bead counts with (1.8e-3)\n"
@@ -198,96 +392,30 @@ int photoCommand(const std::vector<std::string>& args) {
     std::cout << photoUsage();
     return 0;
   }
-  SpotOptions explicitSpots;
-  if (a.threshold) explicitSpots.threshold = *a.threshold;
-  if (a.bigArea) explicitSpots.bigMinArea_px = *a.bigArea;
-  if (a.smallArea) explicitSpots.smallMinArea_px = *a.smallArea;
-  explicitSpots.maxArea_px = a.maxArea;
-  if (!a.calibrate) checkSpotOptions(explicitSpots);
-
+  SpotOptions given;
+  given.maxArea_px = a.maxArea;
+  setGivenOptions(a, given);
+  // A calibration sets the values the given ones are checked against: checked after it.
+  if (!a.calibrate && (a.threshold || a.bigArea)) checkSpotOptions(given);
   std::error_code ec;
   fs::create_directories(a.out, ec);
   if (ec || !fs::is_directory(a.out)) {
     throw std::runtime_error("--out: cannot create the folder '" + a.out.string() +
                              "': " + ec.message());
   }
-  std::ostringstream summary;
-  summary << "image,width_px,height_px,drum_cx_px,drum_cy_px,drum_r_px,threshold,small_area_px,"
-             "big_area_px,big,small,weighted_lacey,lacey,small_fraction,cells_used\n";
-  int firstWidth = -1, firstHeight = -1;
-  fs::path firstImage;
+  std::string summary = kIndexHeader;
+  FirstImage first;
   for (const fs::path& file : a.images) {
     const render::Image image = render::readImage(file, a.read);
     if (image.empty()) throw render::ImageError(file, "the image has no pixels");
-    if (firstWidth < 0) {
-      firstWidth = image.width;
-      firstHeight = image.height;
-      firstImage = file;
-    } else if (a.drum && (image.width != firstWidth || image.height != firstHeight)) {
-      throw std::invalid_argument(
-          file.string() + ": image is " + std::to_string(image.width) + "x" +
-          std::to_string(image.height) + " px but " + firstImage.string() + " is " +
-          std::to_string(firstWidth) + "x" + std::to_string(firstHeight) +
-          " px; one --drum circle needs images of one size (the paper's step 1)");
-    }
+    checkSameSize(a, file, image, first);
     const GrayImage gray = toGray(image);
     const DrumCircle drum = a.drum ? *a.drum : detectDrum(gray, file.string());
     checkDrumCircle(drum, gray.width, gray.height, file.string());
-
-    SpotOptions spots = explicitSpots;
-    if (a.calibrate) {
-      const auto [x0, y0, size] = *a.calibrate;
-      if (x0 + size > gray.width || y0 + size > gray.height) {
-        throw std::invalid_argument(file.string() + ": --calibrate window (" +
-                                    std::to_string(x0) + ", " + std::to_string(y0) + ", size " +
-                                    std::to_string(size) + ") leaves the " +
-                                    std::to_string(gray.width) + "x" +
-                                    std::to_string(gray.height) + " px image");
-      }
-      try {
-        spots = calibrateSpots(gray, drum, x0, y0, size, explicitSpots).options;
-      } catch (const std::exception& e) {
-        throw std::runtime_error(file.string() + ": " + e.what());
-      }
-      if (a.threshold) spots.threshold = *a.threshold;
-      if (a.bigArea) spots.bigMinArea_px = *a.bigArea;
-      if (a.smallArea) spots.smallMinArea_px = *a.smallArea;
-      checkSpotOptions(spots);
-    }
-    std::string classes = a.bigArea ? "given" : a.calibrate ? "calibrated" : "";
-    if (classes.empty()) classes = splitClassesOnTheWholeDrum(gray, drum, spots, !a.smallArea);
-    const std::vector<Detection> detections = detectBrightSpots(gray, drum, spots);
-    const analysis::MixingResult index = imageMixingIndex(detections, drum, a.mixing);
-    int nBig = 0, nSmall = 0;
-    std::ostringstream csv;
-    csv << "x_px,y_px,class,area_px,peak_gray\n";
-    for (const Detection& d : detections) {
-      const bool small = d.beadClass == BeadClass::Small;
-      (small ? nSmall : nBig)++;
-      csv << fmt(d.x_px) << ',' << fmt(d.y_px) << ',' << (small ? "small" : "big") << ','
-          << d.area_px << ',' << d.peakGray << '\n';
-    }
-    const std::string stem = file.stem().string();
-    writeText(a.out / (stem + "_detections.csv"), csv.str());
-    std::ostringstream row;
-    row << file.string() << ',' << gray.width << ',' << gray.height << ','
-        << fmt(drum.centreX_px) << ',' << fmt(drum.centreY_px) << ',' << fmt(drum.radius_px)
-        << ',' << spots.threshold << ',' << spots.smallMinArea_px << ',' << spots.bigMinArea_px
-        << ',' << nBig << ',' << nSmall << ',' << fmt(index.weightedLacey) << ','
-        << fmt(index.lacey) << ',' << fmt(index.smallFraction) << ',' << index.cellsUsed << '\n';
-    const std::string header =
-        "image,width_px,height_px,drum_cx_px,drum_cy_px,drum_r_px,threshold,small_area_px,"
-        "big_area_px,big,small,weighted_lacey,lacey,small_fraction,cells_used\n";
-    writeText(a.out / (stem + "_index.csv"), header + row.str());
-    summary << row.str();
-    render::writePng(annotate(image, detections, drum), a.out / (stem + "_annotated.png"));
-    std::cout << file.string() << ": " << nBig << " big, " << nSmall
-              << " small, weighted Lacey M = " << fmt(index.weightedLacey) << " (Lacey "
-              << fmt(index.lacey) << ", " << index.cellsUsed << " cells, threshold "
-              << spots.threshold << ", big >= " << spots.bigMinArea_px << " px " << classes
-              << ")\n";
+    const Reading reading = readBeads(gray, drum, a, given, file);
+    summary += writeResults(file, image, drum, reading, a.mixing, a.out);
   }
-  writeText(a.out / "photo_summary.csv", summary.str());
+  writeText(a.out / "photo_summary.csv", summary);
   return 0;
 }
 

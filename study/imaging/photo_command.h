@@ -2,6 +2,7 @@
 //
 //   drumseg photo IMAGE... [--drum cx,cy,r_px] [--drum-radius-m 0.1] [--threshold G]
 //                 [--big-area A] [--small-area A] [--max-area A] [--calibrate x,y[,size]]
+//                 [--calibration-size 150]
 //                 [--cell-size-m 0.01] [--min-occupancy 10] [--d-big-m 1.8e-3]
 //                 [--d-small-m 0.85e-3] [--max-pixels 268435456] [--out DIR]
 //
@@ -12,14 +13,19 @@
 //   <stem>_annotated.png   the photo with big beads ringed cyan, small marked red, the drum
 //                          circle green
 // and one row per image in DIR/photo_summary.csv; prints one line per image.
-// Without --drum the drum is found from its rim (imaging::detectDrum). Without --big-area or
-// --calibrate the big/small boundary is where the picture's brightest areas split in two sizes
-// (imaging::splitAreaClasses), when that is above the paper's 9 px. With --calibrate the
-// brightness threshold and area boundaries come from that window of each image
-// (imaging::calibrateSpots); --threshold, --big-area, --small-area given as well win over the
-// calibrated values. Several images share one --drum only if they have the same size. Every
-// number is checked against its allowed range (named in the message) before it is used; images
-// of more than --max-pixels pixels (default 2^28) are refused from their header.
+// Without --drum the drum is found from its rim (imaging::detectDrum). Without --threshold,
+// --big-area or --calibrate the threshold and area classes are calibrated as the paper's step 4
+// does, on the --calibration-size (150) px window of the bed with the most texture
+// (imaging::calibrateOnBedWindow, WindowRank::Texture), and used when they read at least 8 areas
+// of each class on the whole drum. Where no window calibrates or the drum lacks a class, and with
+// --threshold but no --big-area, the threshold is 215 (or given) and the big/small boundary is
+// where the drum's brightest areas split in two sizes (imaging::splitAreaClasses), when that is
+// above the paper's 9 px; the printed line says which and why. With --calibrate the threshold
+// and area boundaries come from that window of each image (imaging::calibrateSpots). Given
+// --threshold, --big-area, --small-area win over the calibrated values. Several images share one
+// --drum only if they have the same size. Every number is checked against its allowed range
+// (named in the message) before it is used; images of more than --max-pixels pixels (default
+// 2^28) are refused from their header.
 #pragma once
 
 #include <string>

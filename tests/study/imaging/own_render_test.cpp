@@ -3,7 +3,9 @@
 // paper's 5.76 px/mm, height = 12000 x drum radius, width 8/5 of it, then enlarged by pixel
 // replication to at least 1200 px wide). The drum finder took the outer edge of the rim (418 px
 // for the ci study's 15 mm drum, whose rim leaves the frame at the top and bottom) and the fixed
-// 9 px big/small boundary read every enlarged highlight as big: 0 small beads.
+// 9 px big/small boundary read every enlarged highlight as big: 0 small beads. The default now
+// calibrates on the bed's 150x150 px window (the paper's step 4); on the 4x enlarged ci picture
+// that window's classes are not the drum's, and the whole drum's split is used instead.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -125,13 +127,20 @@ std::string expectDefaultPipelineReads(const Published& p, const std::string& na
   return printed;
 }
 
-// The ci study's drum (15 mm): 180x288 px, enlarged 4x to 1152x720; the rim (18 px, 72 px
-// enlarged) leaves the frame at the top and the bottom.
+void expectCalibratedOnTheBed(const std::string& printed) {
+  EXPECT_NE(printed.find("calibrated on the 150x150 window at ("), std::string::npos) << printed;
+}
+
+// The ci study's drum (15 mm): 180x288 px, enlarged 4x to 1152x720; the rim leaves the frame at
+// the top and the bottom. The 150 px window is 37 px of the original, a few highlights and the
+// pieces its edge cuts off them: its split (big from 18 px, at its threshold 178) reads every
+// highlight of the drum (>= 32 px) as big, so the whole drum's split at 215 is used.
 TEST(OwnRender, DefaultPhotoOptionsReadTheCiStudysPublishedRender) {
   const std::string printed =
       expectDefaultPipelineReads(publish(0.015, 0.004, "ci_render"), "ci_render");
-  // Highlights of ~256 px (big) and ~64 px (small): the boundary from the picture's own areas.
-  EXPECT_NE(printed.find("threshold 215, big >= 128 px from the picture's 319 brightest areas)"),
+  EXPECT_NE(printed.find("threshold 215, big >= 128 px from the picture's 319 brightest areas; "
+                         "the calibration on the 150x150 window at (375, 375) was not used: its "
+                         "big >= 18 px at threshold 178 reads 319 big and 0 small areas"),
             std::string::npos)
       << printed;
 }
@@ -139,12 +148,14 @@ TEST(OwnRender, DefaultPhotoOptionsReadTheCiStudysPublishedRender) {
 // The reduced study's drum (20 mm): 240x384 px, enlarged 3x to 1152x720; the rim leaves the
 // frame at the top and the bottom too.
 TEST(OwnRender, DefaultPhotoOptionsReadTheReducedStudysPublishedRender) {
-  expectDefaultPipelineReads(publish(0.02, 0.004, "reduced_render"), "reduced_render");
+  expectCalibratedOnTheBed(
+      expectDefaultPipelineReads(publish(0.02, 0.004, "reduced_render"), "reduced_render"));
 }
 
 // A 50 mm drum: 600x960 px, not enlarged, the whole rim inside the frame (as before the fix).
 TEST(OwnRender, DefaultPhotoOptionsReadAnUnenlargedRender) {
-  expectDefaultPipelineReads(publish(0.05, 0.01, "large_render"), "large_render");
+  expectCalibratedOnTheBed(
+      expectDefaultPipelineReads(publish(0.05, 0.01, "large_render"), "large_render"));
 }
 
 // The ci render with the camera imperfections of validation_test's middle case: noise 8 gray
@@ -154,26 +165,26 @@ TEST(OwnRender, DefaultPhotoOptionsReadANoisyUnevenlyLitRender) {
   camera.noiseSigma = 8;
   camera.illuminationGradient = 0.4;
   camera.vignette = 0.2;
-  expectDefaultPipelineReads(publish(0.015, 0.004, "noisy_render", camera), "noisy_render");
+  expectCalibratedOnTheBed(
+      expectDefaultPipelineReads(publish(0.015, 0.004, "noisy_render", camera), "noisy_render"));
 }
 
 // At the paper's scale with camera imperfections (validation_test's middle and strongest cases):
-// the drum still found; with strong noise and uneven light the dimmed small beads' highlights
-// spread over 1-4 px and split below the paper's 9 px, which then stays (as before the fix).
+// the drum still found. With strong noise and uneven light, the fixed threshold 215 and 9 px
+// read 234 / 277 big and 2731 / 3139 small (within 20%); the calibrated threshold (170) keeps
+// the dimmed highlights: within 10%.
 TEST(OwnRender, DefaultPhotoOptionsAtThePapersScaleWithCameraImperfections) {
   render::PhotoOptions camera;
   camera.noiseSigma = 8;
   camera.illuminationGradient = 0.4;
   camera.vignette = 0.2;
-  expectDefaultPipelineReads(publish(0.05, 0.01, "mid_render", camera), "mid_render");
+  expectCalibratedOnTheBed(
+      expectDefaultPipelineReads(publish(0.05, 0.01, "mid_render", camera), "mid_render"));
   camera.noiseSigma = 20;
   camera.illuminationGradient = 0.8;
   camera.vignette = 0.4;
-  const std::string printed =
-      expectDefaultPipelineReads(publish(0.05, 0.01, "hard_render", camera), "hard_render", 0.2);
-  EXPECT_NE(printed.find("big >= 9 px as in the paper: the picture's brightest areas split at"),
-            std::string::npos)
-      << printed;
+  expectCalibratedOnTheBed(
+      expectDefaultPipelineReads(publish(0.05, 0.01, "hard_render", camera), "hard_render"));
 }
 
 }  // namespace
