@@ -158,6 +158,15 @@ PooledScore poolScores(std::span<const ScoredPhoto> scores, const ImageMixingOpt
   return p;
 }
 
+void turnAsSolidBody(BedFrame& frame, double rpm) {
+  const double omega = rpm * 2.0 * M_PI / 60.0;
+  frame.velocity_mps.resize(frame.position_m.size());
+  for (std::size_t i = 0; i < frame.position_m.size(); ++i) {
+    const Eigen::Vector3d& p = frame.position_m[i];
+    frame.velocity_mps[i] = omega * Eigen::Vector3d(-p.y(), p.x(), 0.0);
+  }
+}
+
 RobustnessPoint robustnessPoint(const std::string& effect, double parameter,
                                 std::span<const PhotoTile> tiles, const PhotoValidateOptions& options) {
   const CameraEffects e = effectFor(effect, parameter);
@@ -174,13 +183,13 @@ RobustnessPoint robustnessPoint(const std::string& effect, double parameter,
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (!r.failure.empty()) {
-    r.bigRecognition = r.smallRecognition = r.visibleIndexError = r.concentrationError = nan;
+    r.bigRecognition = r.smallRecognition = r.visibleIndexRelativeError = r.concentrationError = nan;
     return r;
   }
   const PooledScore p = poolScores(scores, options.mixing);
   r.bigRecognition = p.whole.bigRecognition();
   r.smallRecognition = p.whole.smallRecognition();
-  r.visibleIndexError = p.meanVisibleIndexError;
+  r.visibleIndexRelativeError = p.meanVisibleIndexRelativeError;
   r.concentrationError = p.smallConcentrationError;
   return r;
 }

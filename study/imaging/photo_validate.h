@@ -24,6 +24,9 @@ namespace drumseg::imaging {
 
 struct PhotoValidateOptions {
   double minVisibleFraction = 0.5;   // visible: hit first over this share of the disc
+  // A settled bed is at rest: for the motion-blur sweep it is turned as a solid body at this
+  // drum speed (the paper's 56 rpm: up to 0.59 m/s at the wall, as its plug region moves).
+  double restingBedRpm = 56;
   int calibrationSize_px = 150;      // the paper's sub-image
   SubImageRule subImages{19, 200, 150, 20, 1500, 5000, true, 19};
   double matchRadiusFactor = 1.0;    // a detection within one bead radius of the centre
@@ -78,13 +81,18 @@ struct PooledScore {
 };
 PooledScore poolScores(std::span<const ScoredPhoto> scores, const ImageMixingOptions& mixing);
 
+// Sets every velocity to a solid-body rotation at rpm (counter-clockwise seen through the front
+// plate, as the runs turn): a settled bed's residual velocities (mm/s) blur nothing.
+void turnAsSolidBody(BedFrame& frame, double rpm);
+
 // One point of a robustness curve: an effect's parameter, the pictures made with it, their
 // pooled score.
 struct RobustnessPoint {
   std::string effect;   // noise, defocus, gradient, jpeg, shutter
   double parameter = 0;
   double bigRecognition = 0, smallRecognition = 0;  // NaN where the method failed
-  double visibleIndexError = 0, concentrationError = 0;
+  double visibleIndexRelativeError = 0;  // mean over pictures of |M_img - M_vis| / M_vis
+  double concentrationError = 0;         // of the pooled counts
   std::string failure;
 };
 // The effects and parameters of the robustness curves (the paper's camera: noise 0, no blur,

@@ -30,6 +30,7 @@ namespace fs = std::filesystem;
 struct Tile {
   std::string input, clean, stem;
   long frameIndex = -1;
+  bool turned = false;  // a bed at rest, given solid-body velocities for the motion blur
   BedFrame frame;
   PovrayPhoto photo;
   ScoredPhoto scored;
@@ -92,14 +93,15 @@ std::string tableText(const PooledScore& p) {
 std::string tilesText(const std::vector<Tile>& tiles) {
   std::ostringstream o;
   o << "| picture | beads in the scene | visible big / small | recognition big / small | "
-       "M_img | M_vis | \\|M_img - M_vis\\| / M_vis | M_surface (0.1 mm layer) | POV-Ray |\n"
-       "|---|---|---|---|---|---|---|---|---|\n";
+       "big seen as small / small as big | M_img | M_vis | \\|M_img - M_vis\\| / M_vis | "
+       "M_surface (0.1 mm layer) | POV-Ray |\n"
+       "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Tile& t : tiles) {
     const PhotoValidation& v = t.scored.table;
     o << "| `" << t.input << "` frame " << t.frameIndex << " | " << t.photo.beads.size() << " of "
       << t.frame.position_m.size() << " | " << v.whole.trueBig << " / " << v.whole.trueSmall << " | "
       << pct(v.whole.bigRecognition()) << " / " << pct(v.whole.smallRecognition()) << " | "
-      << f4(v.imageIndex.weightedLacey) << " | " << f4(v.visibleIndex.weightedLacey) << " | "
+      << v.whole.bigSeenAsSmall << " / " << v.whole.smallSeenAsBig << " | " << f4(v.imageIndex.weightedLacey) << " | " << f4(v.visibleIndex.weightedLacey) << " | "
       << pct(t.scored.visibleIndexRelativeError) << " | " << f4(v.surfaceIndex.weightedLacey) << " | "
       << (t.clean.empty() ? fmt(std::round(t.photo.renderSeconds)) + " s" : "from " + t.clean) << " |\n";
   }
@@ -117,20 +119,21 @@ std::string breaksText(const std::vector<RobustnessPoint>& points) {
     }
     auto first = [&](auto broken) {
       for (const RobustnessPoint* p : sweep) {
-        if (!p->failure.empty()) return fmt(p->parameter) + " (" + p->failure + ")";
+        const std::string at = p == sweep.front() ? "already at " + fmt(p->parameter) + ", the clean picture"
+                                                  : "from " + fmt(p->parameter);
+        if (!p->failure.empty()) return at + " (" + p->failure + ")";
         if (broken(*p)) {
-          return fmt(p->parameter) + " (big " + pct(p->bigRecognition) + ", small " +
-                 pct(p->smallRecognition) + ")";
+          return at + " (big " + pct(p->bigRecognition) + ", small " + pct(p->smallRecognition) + ")";
         }
       }
       return "not within the sweep (up to " + fmt(params.back()) + ")";
     };
     const RobustnessPoint& clean = *sweep.front();
-    o << "- " << effect << ": below 95% from "
+    o << "- " << effect << ": below 95% "
       << first([](const RobustnessPoint& p) {
            return !(p.bigRecognition >= 0.95 && p.smallRecognition >= 0.95);
          })
-      << "; 5 points below its clean value from "
+      << "; 5 points below its clean value "
       << first([&](const RobustnessPoint& p) {
            return !(p.bigRecognition >= clean.bigRecognition - 0.05 &&
                     p.smallRecognition >= clean.smallRecognition - 0.05);
@@ -166,12 +169,18 @@ void writeRobustnessFigure(const std::vector<RobustnessPoint>& points, const fs:
       x.push_back(p.parameter);
       big.push_back(100 * p.bigRecognition);
       small.push_back(100 * p.smallRecognition);
-      idx.push_back(100 * p.visibleIndexError);
+      idx.push_back(100 * p.visibleIndexRelativeError);
       conc.push_back(100 * p.concentrationError);
     }
     rec.series = {{"big", x, big}, {"small", x, small}, {"95%", {x.front(), x.back()}, {95, 95}}};
     rec.series[2].dashed = true;
-    err.series = {{"|M_img - M_vis| x 100", x, idx}, {"small concentration", x, conc}};
+    err.series = {{"index vs visible beads", x, idx}, {"small concentration", x, conc}};
+    // Room above the curves for the legend (top right).
+    double top = 1;
+    for (double v : idx) top = std::isfinite(v) ? std::max(top, v) : top;
+    for (double v : conc) top = std::isfinite(v) ? std::max(top, v) : top;
+    err.y.min = 0;
+    err.y.max = 1.45 * top;
     for (auto* s : {&rec.series[0], &rec.series[1], &err.series[0], &err.series[1]}) s->markers = true;
     rec.legendCorner = render::ChartPanel::LegendCorner::BottomLeft;
     panels.push_back(rec);
@@ -182,7 +191,7 @@ void writeRobustnessFigure(const std::vector<RobustnessPoint>& points, const fs:
   layout.panelWidth_px = 640;
   layout.panelHeight_px = 360;
   layout.fontSize_px = 16;
-  layout.title = "Bright-spot method on a POV-Ray photo: robustness to camera effects";
+  layout.title = "Bright-spot method on POV-Ray photos: robustness to camera effects";
   render::OffscreenContext context(layout.panelWidth_px * 2, layout.panelHeight_px);
   render::writeChartGrid(context, panels, layout, path);
 }
@@ -222,6 +231,8 @@ Tile makeTile(const std::string& input, long frameIndex, const std::string& clea
   t.clean = clean;
   t.frameIndex = frameIndex;
   t.frame = readRunFrame(input, t.frameIndex);
+  t.turned = fs::path(input).extension() == ".bed";
+  if (t.turned) turnAsSolidBody(t.frame, options.restingBedRpm);
   t.stem = frameStem(input, t.frameIndex);
   if (clean.empty()) {
     std::cout << "photo-validate: POV-Ray photo of " << input << " (" << t.frame.position_m.size()
@@ -260,14 +271,14 @@ std::vector<RobustnessPoint> robustnessCurves(const std::vector<Tile>& tiles,
   for (const Tile& t : tiles) pictures.push_back({&t.photo, &t.frame});
   std::vector<RobustnessPoint> points;
   std::ostringstream csv;
-  csv << "effect,parameter,big_recognition,small_recognition,visible_index_error,"
+  csv << "effect,parameter,big_recognition,small_recognition,visible_index_relative_error,"
          "concentration_error,failure\n";
   for (const auto& [effect, params] : robustnessSweeps()) {
     for (double p : params) {
       points.push_back(robustnessPoint(effect, p, pictures, options));
       const RobustnessPoint& r = points.back();
       csv << effect << ',' << fmt(p) << ',' << fmt(r.bigRecognition) << ',' << fmt(r.smallRecognition) << ','
-          << fmt(r.visibleIndexError) << ',' << fmt(r.concentrationError) << ",\"" << r.failure << "\"\n";
+          << fmt(r.visibleIndexRelativeError) << ',' << fmt(r.concentrationError) << ",\"" << r.failure << "\"\n";
       std::cout << effect << " " << fmt(p) << ": big " << pct(r.bigRecognition) << ", small "
                 << pct(r.smallRecognition) << (r.failure.empty() ? "" : " " + r.failure) << std::endl;
     }
@@ -294,7 +305,10 @@ std::string methodText(const std::vector<Tile>& tiles, const PhotoValidateOption
       << t.spotsUsed.smallMinArea_px << " px, big from " << t.spotsUsed.bigMinArea_px
       << " px; truth (rays hit first over >= " << fmt(100 * options.minVisibleFraction) << "% of the disc): "
       << t.whole.trueBig << " big, " << t.whole.trueSmall << " small (any pixel hit first: " << partly[0]
-      << " big, " << partly[1] << " small)\n";
+      << " big, " << partly[1] << " small)"
+      << (tile.turned ? "; at rest: motion blur as if turned as a solid body at " + fmt(options.restingBedRpm) + " rpm"
+                      : std::string())
+      << "\n";
   }
   return r.str();
 }
