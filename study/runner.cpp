@@ -246,6 +246,10 @@ fs::path runDirectory(const fs::path& outDir, const std::string& runId) { return
 SettledBed readSettledBed(const std::string& bedPath) {
   fs::path yaml = bedPath;
   yaml.replace_extension(".yaml");
+  if (!fs::exists(bedPath)) throw std::runtime_error(bedPath + ": no such bed file");
+  if (!fs::exists(yaml))
+    throw std::runtime_error(bedPath + ": its parameters " + yaml.string() +
+                             " are not beside it (drumseg plan writes them with the bed)");
   const RunSpec spec = loadBedFile(yaml.string());
   const BedFile bed = readBedFile(bedPath);
   if (bed.bedId != spec.bedId)
