@@ -7,7 +7,7 @@
 #   make submit STUDY=... [SUBMIT_FLAGS=...]   the study as Slurm jobs (drumseg submit --slurm)
 #   make bed STUDY=...   only the settled beds of a study
 #   make photo-validation [PHOTO_INPUTS=...]   the image method on POV-Ray photos of two settled
-#                        paper-drum beds (docs/photo_validation.md; ~25 min on 2 cores)
+#                        paper-drum beds (docs/photo_validation.md; ~15 min on 2 cores)
 #   make bench           engine speed (particle-steps/s), beside LAMMPS on the same drum
 #   make fuzz            libFuzzer targets (clang, build-fuzz/), FUZZ_SECONDS each (default 60)
 #   make clean           remove build/ (out/ is kept; `make distclean` removes it too)

@@ -36,9 +36,9 @@ fill:
   seed: 1
   max_settle_time_s: 1.0
 
-run:
-  revolutions: 1
-  frames_per_revolution: 12
+run:                   # not run by `make photo-validation`; short, should anyone run them
+  revolutions: 0.05
+  frames_per_revolution: 20
 
 analysis:
   cell_size_m: 0.01
