@@ -101,7 +101,8 @@ std::string tilesText(const std::vector<Tile>& tiles) {
     o << "| `" << t.input << "` frame " << t.frameIndex << " | " << t.photo.beads.size() << " of "
       << t.frame.position_m.size() << " | " << v.whole.trueBig << " / " << v.whole.trueSmall << " | "
       << pct(v.whole.bigRecognition()) << " / " << pct(v.whole.smallRecognition()) << " | "
-      << v.whole.bigSeenAsSmall << " / " << v.whole.smallSeenAsBig << " | " << f4(v.imageIndex.weightedLacey) << " | " << f4(v.visibleIndex.weightedLacey) << " | "
+      << v.whole.bigSeenAsSmall << " / " << v.whole.smallSeenAsBig << " | "
+      << f4(v.imageIndex.weightedLacey) << " | " << f4(v.visibleIndex.weightedLacey) << " | "
       << pct(t.scored.visibleIndexRelativeError) << " | " << f4(v.surfaceIndex.weightedLacey) << " | "
       << (t.clean.empty() ? fmt(std::round(t.photo.renderSeconds)) + " s" : "from " + t.clean) << " |\n";
   }
