@@ -14,6 +14,7 @@
 #include "render/image_io.h"
 #include "study/imaging/bright_spots.h"
 #include "study/imaging/cli_args.h"
+#include "study/imaging/default_reading.h"
 #include "study/imaging/validation.h"
 
 namespace drumseg::imaging {
@@ -26,8 +27,7 @@ struct Arguments {
   std::vector<fs::path> images;
   std::optional<DrumCircle> drum;
   double drumRadius_m = 0.1;
-  std::optional<int> threshold, bigArea, smallArea;
-  int maxArea = 0;
+  GivenSpots given;
   std::optional<std::array<int, 3>> calibrate;
   int calibrationSize = 150;  // the paper's sub-image, for the automatic calibration
   ImageMixingOptions mixing;
@@ -101,13 +101,13 @@ Arguments parse(const std::vector<std::string>& args) {
     } else if (key == "--drum-radius-m") {
       a.drumRadius_m = parseInRange(key, value, {0, 100, true, false, "m"});
     } else if (key == "--threshold") {
-      a.threshold = parseInt(key, value, 1, 255);
+      a.given.threshold = parseInt(key, value, 1, 255);
     } else if (key == "--big-area") {
-      a.bigArea = parseInt(key, value, 2, 1000000);
+      a.given.bigArea = parseInt(key, value, 2, 1000000);
     } else if (key == "--small-area") {
-      a.smallArea = parseInt(key, value, 1, 1000000);
+      a.given.smallArea = parseInt(key, value, 1, 1000000);
     } else if (key == "--max-area") {
-      a.maxArea = parseInt(key, value, 0, 100000000);
+      a.given.maxArea = parseInt(key, value, 0, 100000000);
     } else if (key == "--calibrate") {
       a.calibrate = parseCalibrationWindow(key, value);
     } else if (key == "--calibration-size") {
@@ -138,77 +138,14 @@ Arguments parse(const std::vector<std::string>& args) {
   return a;
 }
 
-// Without --big-area or --calibrate: the big/small boundary from the picture's own bright areas
-// inside the drum (splitAreaClasses), so that a picture at a finer scale than the paper's
-// 5.76 px/mm (an enlarged render, a closer camera) still reads both sizes. Where the areas do not
-// form two sizes, or split at or below the paper's boundary (SpotOptions, 9 px), that boundary
-// stays. Returns how the boundary was chosen.
-std::string splitClassesOnTheWholeDrum(const GrayImage& gray, const DrumCircle& drum,
-                                       SpotOptions& spots, bool setSmallMinArea) {
-  SpotOptions all = spots;
-  all.smallMinArea_px = 1;
-  all.bigMinArea_px = 2;
-  const std::vector<Detection> found = detectBrightSpots(gray, drum, all);
-  // Highlights are the brightest things in a bead photo (the paper's lamp saturates them); noise
-  // that just crosses the threshold on a bead's body would form a third, tiny size. The split
-  // uses the areas peaking in the upper half between the threshold and the brightest peak.
-  int brightest = 0;
-  for (const Detection& d : found) brightest = std::max(brightest, d.peakGray);
-  std::vector<int> areas;
-  for (const Detection& d : found) {
-    if (2 * d.peakGray >= spots.threshold + brightest) areas.push_back(d.area_px);
-  }
-  try {
-    const AreaClasses c = splitAreaClasses(areas, "", "");
-    // Never below the paper's boundary: at its 5.76 px/mm or finer a smaller highlight is a
-    // small bead, and a split lower down is one of small beads' sizes (dim or noisy ones).
-    if (c.bigMinArea_px <= spots.bigMinArea_px) {
-      return "as in the paper: the picture's brightest areas split at " +
-             std::to_string(c.bigMinArea_px) + " px, not above it";
-    }
-    spots.bigMinArea_px = c.bigMinArea_px;
-    if (setSmallMinArea) spots.smallMinArea_px = c.smallMinArea_px;
-    checkSpotOptions(spots);
-    return "from the picture's " + std::to_string(c.areas) + " brightest areas";
-  } catch (const std::exception&) {
-    return "as in the paper: the bright areas do not form two sizes";
-  }
-}
-
-// Threshold and area classes for one image, where they came from (for the printed line), and
-// the detections they give.
-struct Reading {
-  SpotOptions spots;
-  std::string origin;
-  std::vector<Detection> detections;
-};
-
-void setGivenOptions(const Arguments& a, SpotOptions& spots) {
-  if (a.threshold) spots.threshold = *a.threshold;
-  if (a.bigArea) spots.bigMinArea_px = *a.bigArea;
-  if (a.smallArea) spots.smallMinArea_px = *a.smallArea;
-}
-
 // Given options win over calibrated ones.
 void applyGivenOptions(const Arguments& a, SpotOptions& spots) {
-  setGivenOptions(a, spots);
+  a.given.overrideIn(spots);
   checkSpotOptions(spots);
 }
 
-std::string windowName(int x0, int y0, int size) {
-  return "the " + std::to_string(size) + "x" + std::to_string(size) + " window at (" +
-         std::to_string(x0) + ", " + std::to_string(y0) + ")";
-}
-
-Reading detect(const GrayImage& gray, const DrumCircle& drum, SpotOptions spots,
-               std::string origin) {
-  Reading r{spots, std::move(origin), {}};
-  r.detections = detectBrightSpots(gray, drum, spots);
-  return r;
-}
-
 // --calibrate x,y[,s]: the user's window; a failure there is an error (the user chose it).
-Reading calibrateOnTheGivenWindow(const GrayImage& gray, const DrumCircle& drum,
+SpotReading calibrateOnTheGivenWindow(const GrayImage& gray, const DrumCircle& drum,
                                   const Arguments& a, const SpotOptions& given,
                                   const fs::path& file) {
   const auto [x0, y0, size] = *a.calibrate;
@@ -225,73 +162,19 @@ Reading calibrateOnTheGivenWindow(const GrayImage& gray, const DrumCircle& drum,
     throw std::runtime_error(file.string() + ": " + e.what());
   }
   applyGivenOptions(a, spots);
-  return detect(gray, drum, spots, "calibrated on " + windowName(x0, y0, size) + " of --calibrate");
+  return detectWith(gray, drum, spots, "calibrated on " + windowName(x0, y0, size) + " of --calibrate");
 }
 
-// The window is a sample of the bed: its classes are used where the whole drum has both, at
-// least kMinAreasPerClass areas each (the fewest calibrateSpots splits into two sizes). A class
-// the drum lacks means the window's two sizes were not the drum's: on an enlarged picture a
-// 150 px window holds a few highlights, and the pieces its edge cuts off them form a "small" size.
-constexpr int kMinAreasPerClass = 8;
-std::string classTheDrumLacks(const Reading& r) {
-  int big = 0, small = 0;
-  for (const Detection& d : r.detections) (d.beadClass == BeadClass::Small ? small : big)++;
-  if (big >= kMinAreasPerClass && small >= kMinAreasPerClass) return "";
-  return "its big >= " + std::to_string(r.spots.bigMinArea_px) + " px at threshold " +
-         std::to_string(r.spots.threshold) + " reads " + std::to_string(big) + " big and " +
-         std::to_string(small) + " small areas on the whole drum, fewer than " +
-         std::to_string(kMinAreasPerClass) + " of one class";
-}
-
-// checkSpotOptions' message for options out of range (given ones against calibrated ones), or "".
-std::string outOfRange(const SpotOptions& spots) {
-  try {
-    checkSpotOptions(spots);
-    return "";
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-}
-
-// The paper's step 4 done for the user: threshold and classes from the window of the bed with
-// the most texture (calibrateOnBedWindow). Where no window calibrates, the given options
-// contradict it or the drum lacks one of its classes: the fixed threshold and the whole drum's
-// split, saying why.
-Reading calibrateOnTheBed(const GrayImage& gray, const DrumCircle& drum, const Arguments& a,
-                          const SpotOptions& given) {
-  std::string refusal;
-  std::optional<CalibrationWindow> w;
-  try {
-    w = calibrateOnBedWindow(gray, drum, a.calibrationSize, given, WindowRank::Texture);
-  } catch (const std::exception& e) {
-    refusal = std::string("not calibrated: ") + e.what();
-  }
-  if (w) {
-    SpotOptions spots = w->calibration.options;
-    setGivenOptions(a, spots);
-    const std::string window = windowName(w->x0, w->y0, a.calibrationSize);
-    refusal = outOfRange(spots);
-    if (refusal.empty()) {
-      Reading r = detect(gray, drum, spots, "calibrated on " + window);
-      refusal = classTheDrumLacks(r);
-      if (refusal.empty()) return r;
-    }
-    refusal = "the calibration on " + window + " was not used: " + refusal;
-  }
-  SpotOptions spots = given;
-  const std::string split = splitClassesOnTheWholeDrum(gray, drum, spots, !a.smallArea);
-  checkSpotOptions(spots);
-  return detect(gray, drum, spots, split + "; " + refusal);
-}
-
-Reading readBeads(const GrayImage& gray, const DrumCircle& drum, const Arguments& a,
-                  const SpotOptions& given, const fs::path& file) {
+SpotReading readBeads(const GrayImage& gray, const DrumCircle& drum, const Arguments& a,
+                      const SpotOptions& given, const fs::path& file) {
   if (a.calibrate) return calibrateOnTheGivenWindow(gray, drum, a, given, file);
-  if (!a.threshold && !a.bigArea) return calibrateOnTheBed(gray, drum, a, given);
+  if (!a.given.threshold && !a.given.bigArea) {
+    return readWithBedCalibration(gray, drum, a.given, a.calibrationSize);
+  }
   SpotOptions spots = given;
   const std::string origin =
-      a.bigArea ? "given" : splitClassesOnTheWholeDrum(gray, drum, spots, !a.smallArea);
-  return detect(gray, drum, spots, origin);
+      a.given.bigArea ? "given" : splitClassesOnTheWholeDrum(gray, drum, spots, !a.given.smallArea);
+  return detectWith(gray, drum, spots, origin);
 }
 
 const char* const kIndexHeader =
@@ -301,7 +184,7 @@ const char* const kIndexHeader =
 // Writes <stem>_detections.csv, <stem>_index.csv and <stem>_annotated.png into `out`, prints
 // the image's line and returns its photo_summary.csv row.
 std::string writeResults(const fs::path& file, const render::Image& image,
-                         const DrumCircle& drum, const Reading& reading,
+                         const DrumCircle& drum, const SpotReading& reading,
                          const ImageMixingOptions& mixing, const fs::path& out) {
   const std::vector<Detection>& detections = reading.detections;
   const analysis::MixingResult index = imageMixingIndex(detections, drum, mixing);
@@ -392,11 +275,9 @@ int photoCommand(const std::vector<std::string>& args) {
     std::cout << photoUsage();
     return 0;
   }
-  SpotOptions given;
-  given.maxArea_px = a.maxArea;
-  setGivenOptions(a, given);
+  const SpotOptions given = a.given.options();
   // A calibration sets the values the given ones are checked against: checked after it.
-  if (!a.calibrate && (a.threshold || a.bigArea)) checkSpotOptions(given);
+  if (!a.calibrate && (a.given.threshold || a.given.bigArea)) checkSpotOptions(given);
   std::error_code ec;
   fs::create_directories(a.out, ec);
   if (ec || !fs::is_directory(a.out)) {
@@ -412,7 +293,7 @@ int photoCommand(const std::vector<std::string>& args) {
     const GrayImage gray = toGray(image);
     const DrumCircle drum = a.drum ? *a.drum : detectDrum(gray, file.string());
     checkDrumCircle(drum, gray.width, gray.height, file.string());
-    const Reading reading = readBeads(gray, drum, a, given, file);
+    const SpotReading reading = readBeads(gray, drum, a, given, file);
     summary += writeResults(file, image, drum, reading, a.mixing, a.out);
   }
   writeText(a.out / "photo_summary.csv", summary);

@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "study/imaging/default_reading.h"
+
 namespace drumseg::imaging {
 
 MethodRun runMethodAsUser(const render::Image& picture, int calibrationSize_px) {
@@ -13,15 +15,16 @@ MethodRun runMethodAsUser(const render::Image& picture, int calibrationSize_px) 
   try {
     m.drum = detectDrum(gray, "the picture");
     checkDrumCircle(m.drum, gray.width, gray.height, "the picture");
-    const CalibrationWindow c = calibrateOnBedWindow(gray, m.drum, calibrationSize_px, {}, WindowRank::Texture);
-    m.spots = c.calibration.options;
-    m.calibrationX_px = c.x0;
-    m.calibrationY_px = c.y0;
   } catch (const std::exception& e) {
     m.failure = e.what();
     return m;
   }
-  m.detections = detectBrightSpots(gray, m.drum, m.spots);
+  SpotReading r = readWithBedCalibration(gray, m.drum, {}, calibrationSize_px);
+  m.spots = r.spots;
+  m.origin = std::move(r.origin);
+  m.calibrationX_px = r.windowX_px;
+  m.calibrationY_px = r.windowY_px;
+  m.detections = std::move(r.detections);
   return m;
 }
 

@@ -34,12 +34,14 @@ struct PhotoValidateOptions {
   analysis::SurfaceLayerRule surface;  // the simulation's surface layer (0.1 mm)
 };
 
-// The method on one picture, as a user runs it. `failure` is set (and the rest empty) when the
-// drum or the calibration cannot be found: that is a result, not an error.
+// The method on one picture, as a user runs it: the drum found from the rim, then `drumseg
+// photo`'s default reading (default_reading.h). `failure` is set (and the rest empty) when the
+// drum cannot be found: that is a result, not an error.
 struct MethodRun {
   DrumCircle drum;
   SpotOptions spots;
-  int calibrationX_px = -1, calibrationY_px = -1;
+  std::string origin;  // where threshold and classes came from (the reading's printed words)
+  int calibrationX_px = -1, calibrationY_px = -1;  // -1: no calibration window was used
   std::vector<Detection> detections;
   std::string failure;
 };

@@ -83,7 +83,8 @@ std::string tableText(const PooledScore& p) {
       verdict(p.subImageMeanConcentrationError, 0.0174, false), pct(p.smallConcentrationError));
   row("index error vs visible beads, \\|M_img - M_vis\\| / M_vis (pictures: mean, max)",
       "0.87% (expected)", "-", verdict(p.meanVisibleIndexRelativeError, 0.0087, false),
-      pct(p.meanVisibleIndexRelativeError) + ", " + pct(p.maxVisibleIndexRelativeError));
+      pct(p.meanVisibleIndexRelativeError) + ", " + pct(p.maxVisibleIndexRelativeError) +
+          " (\\|M_img - M_vis\\| mean " + f4(p.meanVisibleIndexError) + ")");
   row("index error vs surface index (0.1 mm layer), pictures: mean", "-", "-", "",
       pct(p.meanSurfaceIndexRelativeError));
   return o.str();
@@ -301,8 +302,8 @@ std::string methodText(const std::vector<Tile>& tiles, const PhotoValidateOption
     r << "- `" << tile.stem << "`: drum found from the rim: centre (" << f4(t.drum.centreX_px) << ", "
       << f4(t.drum.centreY_px) << "), r " << f4(t.drum.radius_px) << " px, off the camera's circle by "
       << f4(tile.scored.drumCentreError_px) << " px (centre) and " << f4(tile.scored.drumRadiusError_px)
-      << " px (radius); calibrated on the 150x150 px sub-image at (" << t.calibrationX_px << ", "
-      << t.calibrationY_px << "): threshold " << t.spotsUsed.threshold << ", noise below "
+      << " px (radius); threshold " << t.spotsUsed.threshold << " and classes " << tile.scored.method.origin
+      << ": noise below "
       << t.spotsUsed.smallMinArea_px << " px, big from " << t.spotsUsed.bigMinArea_px
       << " px; truth (rays hit first over >= " << fmt(100 * options.minVisibleFraction) << "% of the disc): "
       << t.whole.trueBig << " big, " << t.whole.trueSmall << " small (any pixel hit first: " << partly[0]
