@@ -5,7 +5,6 @@
 // 1920x1200 POV-Ray example (out/photo_validation/render.png) as 5 big and 692 small beads of
 // 1292 big and 20863 small visible. Skipped, saying so, where povray is not installed.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -13,47 +12,16 @@
 #include <sstream>
 
 #include "render/image_io.h"
-#include "render/povray_render.h"
 #include "study/imaging/photo_command.h"
 #include "study/imaging/photo_validate.h"
 #include "study/imaging/visibility.h"
-#include "tests/study/imaging/test_beds.h"
+#include "tests/study/imaging/povray_test_beds.h"
+#include "tests/study/test_util.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace drumseg;
-
-fs::path scratch() {
-  struct Dir {
-    fs::path path =
-        fs::temp_directory_path() / ("drumseg_photo_povray_" + std::to_string(::getpid()));
-    Dir() { fs::create_directories(path); }
-    ~Dir() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  };
-  static const Dir dir;
-  return dir.path;
-}
-
-// PovrayPhoto.RecognitionOnASmallBed's bed: a 30 mm drum, 107 big and 1070 small beads visible.
-imaging::BedFrame smallBed() {
-  imaging::testing::TestBedOptions bo;
-  bo.drumRadius_m = 0.03;
-  bo.fillTop_m = -0.004;
-  bo.frontAttempts = 30000;
-  bo.backAttempts = 6000;
-  const auto bed = imaging::testing::makeTestBed(bo);
-  imaging::BedFrame frame;
-  frame.drumRadius_m = bed.drumRadius_m;
-  frame.drumLength_m = bed.drumLength_m;
-  frame.position_m = bed.position_m;
-  frame.diameter_m = bed.diameter_m;
-  frame.isSmall = bed.isSmall;
-  return frame;
-}
 
 std::vector<std::string> csvRow(const std::string& line) {
   std::vector<std::string> out;
@@ -82,13 +50,12 @@ std::vector<imaging::Detection> readDetections(const fs::path& file) {
 }
 
 TEST(PhotoDefaultPovray, DefaultOptionsFindTheDrumAndBothClasses) {
-  if (!render::povrayAvailable()) {
-    GTEST_SKIP() << "povray is not installed (Debian: apt-get install povray, or "
-                    ".setup/deps.sh test)";
-  }
-  const imaging::BedFrame frame = smallBed();
+  REQUIRE_POVRAY();
+  // PovrayPhoto.RecognitionOnASmallBed's bed: 107 big and 1070 small beads visible.
+  const imaging::BedFrame frame = imaging::testing::smallPovrayBed();
   const imaging::PovrayPhoto photo = imaging::renderPovrayPhoto(frame, {});
-  const fs::path png = scratch() / "bed.png", out = scratch() / "out";
+  const study::testing::ScratchDir dir("photo_default_povray");
+  const fs::path png = dir.path() / "bed.png", out = dir.path() / "out";
   render::writePng(photo.picture, png);
   ::testing::internal::CaptureStdout();
   imaging::photoCommand({png.string(), "--drum-radius-m", "0.03", "--out", out.string()});

@@ -10,17 +10,11 @@
 #include "render/povray_render.h"
 #include "study/imaging/camera_effects.h"
 #include "study/imaging/photo_validate.h"
-#include "tests/study/imaging/test_beds.h"
+#include "tests/study/imaging/povray_test_beds.h"
 
 namespace {
 
 using namespace drumseg;
-
-#define REQUIRE_POVRAY()                                                                    \
-  if (!render::povrayAvailable()) {                                                         \
-    GTEST_SKIP() << "povray is not installed (Debian: apt-get install povray, or "          \
-                    ".setup/deps.sh test)";                                                 \
-  }
 
 // A 30 mm drum at twice the paper's scale (11.52 px/mm, 576x360 px, a 150 px window fits
 // inside), where a small bead's highlight covers a pixel or more.
@@ -76,18 +70,7 @@ TEST(PovrayPhoto, HandfulOfBeadsFoundWithTheirClasses) {
 
 TEST(PovrayPhoto, RecognitionOnASmallBed) {
   REQUIRE_POVRAY();
-  imaging::testing::TestBedOptions bo;
-  bo.drumRadius_m = 0.03;
-  bo.fillTop_m = -0.004;
-  bo.frontAttempts = 30000;
-  bo.backAttempts = 6000;
-  const auto bed = imaging::testing::makeTestBed(bo);
-  imaging::BedFrame frame;
-  frame.drumRadius_m = bed.drumRadius_m;
-  frame.drumLength_m = bed.drumLength_m;
-  frame.position_m = bed.position_m;
-  frame.diameter_m = bed.diameter_m;
-  frame.isSmall = bed.isSmall;
+  const imaging::BedFrame frame = imaging::testing::smallPovrayBed();
   const imaging::PovrayPhoto photo = imaging::renderPovrayPhoto(frame, {});
   imaging::PhotoValidateOptions o;
   o.subImages.count = 0;
