@@ -15,6 +15,10 @@ namespace {
 
 constexpr char kMagicLinear[8] = {'D', 'S', 'E', 'N', 'G', 'C', 'K', '1'};
 constexpr char kMagicNamed[8] = {'D', 'S', 'E', 'N', 'G', 'C', 'K', '2'};
+// A law whose history is not the tangential spring's 3 values (e.g. with a rolling spring):
+// its name and its history width.
+constexpr char kMagicWidth[8] = {'D', 'S', 'E', 'N', 'G', 'C', 'K', '3'};
+constexpr std::int32_t kFirstWidth = 3;  // the history width of the formats 1 and 2
 constexpr const char* kLinearModel = "linear";
 
 class Writer {
@@ -194,11 +198,13 @@ std::vector<std::uint8_t> writeCheckpoint(const EngineCore& s, const std::string
                                           const std::vector<double>& fingerprint) {
   std::vector<std::uint8_t> out;
   Writer w(out);
-  if (model == kLinearModel) {
+  const std::int32_t width = s.list.width;
+  if (model == kLinearModel && width == kFirstWidth) {
     for (char c : kMagicLinear) w.pod(c);
   } else {
-    for (char c : kMagicNamed) w.pod(c);
+    for (char c : (width == kFirstWidth ? kMagicNamed : kMagicWidth)) w.pod(c);
     w.vec(std::vector<char>(model.begin(), model.end()));
+    if (width != kFirstWidth) w.pod(width);
   }
   w.vec(fingerprint);
   w.pod(s.params.drum.rpm);
@@ -237,15 +243,23 @@ std::vector<std::uint8_t> writeCheckpoint(const EngineCore& s, const std::string
 
 namespace {
 
-// The model named by the header; the reader is left after it.
-std::string readModel(Reader& r) {
+// The model named by the header and its history width; the reader is left after it.
+struct WrittenModel {
+  std::string name;
+  std::int32_t historyWidth = kFirstWidth;
+};
+
+WrittenModel readModel(Reader& r) {
   char magic[8];
   for (char& c : magic) r.pod(c);
-  if (std::memcmp(magic, kMagicLinear, 8) == 0) return kLinearModel;
-  if (std::memcmp(magic, kMagicNamed, 8) != 0) badCheckpoint("not a drumseg engine checkpoint");
+  if (std::memcmp(magic, kMagicLinear, 8) == 0) return {kLinearModel};
+  const bool named = std::memcmp(magic, kMagicNamed, 8) == 0, widthed = std::memcmp(magic, kMagicWidth, 8) == 0;
+  if (!named && !widthed) badCheckpoint("not a drumseg engine checkpoint");
   std::vector<char> name;
   r.vec(name);
-  return std::string(name.begin(), name.end());
+  WrittenModel m{std::string(name.begin(), name.end())};
+  if (widthed) r.pod(m.historyWidth);
+  return m;
 }
 
 // The particle arrays as stored, before they are checked and packed into records.
@@ -304,12 +318,12 @@ void checkSizes(const EngineCore& t, const StoredArrays& a) {
   const std::size_t np = ps.mass.size();
   if (a.pr.size() != 4 * np || a.vel.size() != 3 * np || a.omg.size() != 3 * np || a.frc.size() != 3 * np ||
       a.trq.size() != 3 * np || ps.idOf.size() != np || ps.built.size() != 3 * np ||
-      ps.wallXi.size() != kWallSlots * np ||
-      (l.valid && (l.offset.size() != np + 1 || l.hist.size() != 3 * l.nbr.size() ||
+      ps.wallXi.size() != static_cast<std::size_t>(ps.wallSlots()) * np ||
+      (l.valid && (l.offset.size() != np + 1 || l.hist.size() != static_cast<std::size_t>(l.width) * l.nbr.size() ||
                    static_cast<int>(l.slabBegin.size()) != l.gridNx + 1)) ||
       (l.historyKept && (l.offset.empty() || l.offset.size() > np + 1 ||
                          static_cast<std::size_t>(l.offset.back()) != l.nbr.size() ||
-                         l.hist.size() != 3 * l.nbr.size())))
+                         l.hist.size() != static_cast<std::size_t>(l.width) * l.nbr.size())))
     throw std::invalid_argument("checkpoint: inconsistent sizes");
   if (l.valid && l.historyKept) badCheckpoint("a valid list and a kept history at once");
 }
@@ -351,13 +365,14 @@ void packStore(ParticleStore& ps, const StoredArrays& a) {
   ps.pack(a.frc, kFrc, 3);
   ps.pack(a.trq, kTrq, 3);
   ps.wallMask.assign(np, 0);
+  const int width = ps.historyWidth;
   for (std::size_t i = 0; i < np; ++i)
     for (int w = 0; w < kWalls; ++w)
-      for (int d = 0; d < 3; ++d)
-        if (ps.wallXi[kWallSlots * i + 3 * w + d] != 0.0) ps.wallMask[i] |= static_cast<std::uint8_t>(1u << w);
+      for (int d = 0; d < width; ++d)
+        if (ps.wallXi[ps.wallSlots() * i + width * w + d] != 0.0) ps.wallMask[i] |= static_cast<std::uint8_t>(1u << w);
   ps.indexOf.assign(np, 0);
   for (std::size_t i = 0; i < np; ++i) ps.indexOf.at(ps.idOf[i]) = static_cast<std::int32_t>(i);
-  if (ps.recordWall) ps.wallRecord.assign(kWallSlots * np, 0.0);
+  if (ps.recordWall) ps.wallRecord.assign(kWallRecordSlots * np, 0.0);
 }
 
 }  // namespace
@@ -365,10 +380,14 @@ void packStore(ParticleStore& ps, const StoredArrays& a) {
 void readCheckpoint(const std::vector<std::uint8_t>& bytes, const std::string& model,
                     const std::vector<double>& fingerprint, EngineCore& t) {
   Reader r(bytes);
-  const std::string written = readModel(r);
-  if (written != model)
-    badCheckpoint(std::string("written by a simulation with contact.model '") + written + "', this one has '" + model +
-                  "'");
+  const WrittenModel written = readModel(r);
+  if (written.name != model)
+    badCheckpoint(std::string("written by a simulation with contact law '") + written.name + "' (" +
+                  std::to_string(written.historyWidth) + " history values per contact), this one has '" + model +
+                  "' (" + std::to_string(t.list.width) + ")");
+  if (written.historyWidth != t.list.width)
+    badCheckpoint("contact law '" + model + "' with " + std::to_string(written.historyWidth) +
+                  " history values per contact; this build's has " + std::to_string(t.list.width));
   std::vector<double> fp;
   r.vec(fp);
   if (fp.size() != fingerprint.size() || std::memcmp(fp.data(), fingerprint.data(), sizeof(double) * fp.size()) != 0)

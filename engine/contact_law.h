@@ -4,7 +4,18 @@
 // In the spirit of LAMMPS's GranularModel, a law composes normal, damping and tangential
 // sub-models; here it is a type the kernels are instantiated for (law_engine.h), never a
 // virtual call per contact. A law `L` provides (the concept ContactLaw below checks it):
-//   L::kName                       its `contact.model` name;
+//   L::kName                       its registry name (`contact.model`, and `+rolling` for a
+//                                  law with a rolling sub-model, with_rolling.h);
+//   L::kHistoryWidth, L::kHistorySwap
+//                                  how many doubles of history a contact keeps (tangential
+//                                  spring, rolling spring, ...) and the factor each is
+//                                  multiplied by when i and j swap (-1 for a vector that flips
+//                                  with the normal, +1 for one that does not); the neighbour
+//                                  list, the wall slots, the pair buffers and the checkpoint
+//                                  take their sizes from it;
+//   L::kCouple                     whether the law returns a couple (a rolling torque) beside
+//                                  its force; only then do the kernels compute the relative
+//                                  rotation and R* and add the couple (contact_kinematics.h);
 //   L::Coefficients, L::coefficients(params)
 //                                  what the kernels need, from the material, once per run;
 //   L::validate(params)            its own keys and the time-step rule (ParameterError);
@@ -13,14 +24,16 @@
 //   L::pairTerm(c, mi, mj)         a per-entry constant of the neighbour list (e.g. an
 //                                  effective mass), computed at each rebuild;
 //   L::pair(c, term, ri, rj, p, h, f), L::wall(c, m, r, p, h, f)
-//                                  the force of one contact: normal magnitude and tangential
-//                                  vector into f, the tangential spring h updated;
+//                                  the force of one contact: normal magnitude, tangential
+//                                  vector (and with kCouple the couple on the particle) into f,
+//                                  its kHistoryWidth history values h updated;
 //   L::pairEnergy(...), L::wallEnergy(...)
 //                                  the elastic energy stored in one contact.
 // pair() runs inside the vectorised loop: no branch (selects), no call that is not inlined.
 // Adding a law: one file with the type, and one registration (contact_model.h).
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <concepts>
 #include <numbers>
@@ -40,21 +53,48 @@ struct ContactPoint {
   double vtx, vty, vtz;  // relative tangential velocity at the contact point (m/s)
   double mu;             // sliding friction of the pair (particle-particle, or the wall's)
   double dt;             // time step (s)
+  // Laws with kCouple only (else left unset): the relative rotation w_i - w_j (a wall:
+  // w_i - Omega z, the drum turns), the reduced radius R* = ri rj / (ri + rj) (a wall: r_i),
+  // and the rolling friction coefficient of the pair or the wall.
+  double wx, wy, wz;     // rad/s
+  double rStar;          // m
+  double muRoll;         // dimensionless
 };
 
 struct Spring {
   double x, y, z;  // tangential spring (m), lab frame
 };
 
+// A 3-vector of a law's history array (the tangential spring at 0, a rolling spring after it).
+inline Spring springAt(const double* h) { return {h[0], h[1], h[2]}; }
+inline void storeSpring(const Spring& s, double* h) {
+  h[0] = s.x;
+  h[1] = s.y;
+  h[2] = s.z;
+}
+
 struct ContactForce {
   double normal;         // magnitude along n (N), >= 0
   double tx, ty, tz;     // tangential force on the particle (N)
+  double kt;             // the tangential stiffness the law used (N/m), for a rolling spring
+  double mx, my, mz;     // kCouple: the couple on the particle (N m), e.g. rolling resistance
 };
+
+// The history of a tangential spring alone: 3 values that flip when i and j swap.
+inline constexpr std::array<double, 3> kTangentialSwap = {-1.0, -1.0, -1.0};
+
+// A law's history in the kernels (at least one element, so that a law without history
+// compiles too).
+template <class L>
+using HistoryArray = std::array<double, (L::kHistoryWidth > 0 ? L::kHistoryWidth : 1)>;
 
 template <class L>
 concept ContactLaw = requires(const SimParams& p, const typename L::Coefficients& c, const ContactPoint& pt,
-                              Spring& h, ContactForce& f, double x) {
+                              double* h, ContactForce& f, double x) {
   { L::kName } -> std::convertible_to<std::string_view>;
+  { L::kHistoryWidth } -> std::convertible_to<int>;
+  { L::kHistorySwap } -> std::convertible_to<std::array<double, L::kHistoryWidth>>;
+  { L::kCouple } -> std::convertible_to<bool>;
   { L::coefficients(p) } -> std::same_as<typename L::Coefficients>;
   L::validate(p);
   { L::periods(p) } -> std::same_as<CollisionPeriods>;
@@ -62,8 +102,8 @@ concept ContactLaw = requires(const SimParams& p, const typename L::Coefficients
   { L::pairTerm(c, x, x) } -> std::same_as<double>;
   L::pair(c, x, x, x, pt, h, f);
   L::wall(c, x, x, pt, h, f);
-  { L::pairEnergy(c, x, x, x, x, x, h) } -> std::same_as<double>;
-  { L::wallEnergy(c, x, x, x, h) } -> std::same_as<double>;
+  { L::pairEnergy(c, x, x, x, x, x, static_cast<const double*>(h)) } -> std::same_as<double>;
+  { L::wallEnergy(c, x, x, x, static_cast<const double*>(h)) } -> std::same_as<double>;
 };
 
 namespace contact {
@@ -75,10 +115,11 @@ inline double dampingRatio(double restitution) {
   return l / std::sqrt(std::numbers::pi * std::numbers::pi + l * l);
 }
 
-// Tangential spring-dashpot-slider (paper eqs. 4-6) for one contact, spring h in/out:
+// A spring-dashpot-slider in the tangent plane (paper eqs. 4-6 for the tangential spring; the
+// rolling spring of with_rolling.h the same with the rolling velocity), spring h in/out:
 //  1. rotate the stored spring into the current tangent plane keeping its length (the contact
 //     frame turns as the particles roll and the contact moves);
-//  2. integrate it with the tangential relative velocity: h += v_t dt;
+//  2. integrate it with the relative velocity in the plane: h += v_t dt;
 //  3. trial force F_t = -kt h - eta_t v_t (eq. 4);
 //  4. Coulomb slider (eqs. 5, 6): if |F_t| > mu |F_n| the force is scaled back onto the cone,
 //     F_t = mu |F_n| F_trial/|F_trial|, and the spring rescaled consistently,
@@ -87,9 +128,8 @@ inline double dampingRatio(double restitution) {
 // Branchless: every branch a select of values computed on both sides (the vectorised pair
 // kernel); the branching form (the scalar wall kernel) gives the same bits.
 template <bool Branchless>
-inline void coulombSpring(Spring& h, const ContactPoint& p, double kt, double etaT, double muFn,
-                          ContactForce& f) {
-  const double nx = p.nx, ny = p.ny, nz = p.nz, vtx = p.vtx, vty = p.vty, vtz = p.vtz, dt = p.dt;
+inline void cappedSpring(Spring& h, double nx, double ny, double nz, double vtx, double vty, double vtz, double dt,
+                         double kt, double etaT, double muFn, double& fxOut, double& fyOut, double& fzOut) {
   double sx = h.x, sy = h.y, sz = h.z;
   const double sn = sx * nx + sy * ny + sz * nz;
   if constexpr (Branchless) {
@@ -134,9 +174,17 @@ inline void coulombSpring(Spring& h, const ContactPoint& p, double kt, double et
     sz = slide ? -(ftz + etaT * vtz) * invKt : sz;
   }
   h = {sx, sy, sz};
-  f.tx = ftx;
-  f.ty = fty;
-  f.tz = ftz;
+  fxOut = ftx;
+  fyOut = fty;
+  fzOut = ftz;
+}
+
+// The tangential spring of a contact (paper eqs. 4-6): cappedSpring on the tangential
+// relative velocity with the Coulomb limit mu |F_n|.
+template <bool Branchless>
+inline void coulombSpring(Spring& h, const ContactPoint& p, double kt, double etaT, double muFn,
+                          ContactForce& f) {
+  cappedSpring<Branchless>(h, p.nx, p.ny, p.nz, p.vtx, p.vty, p.vtz, p.dt, kt, etaT, muFn, f.tx, f.ty, f.tz);
 }
 
 // A spring-dashpot normal force without attraction, F_n = max(0, kn delta - eta_n v_n) (paper
@@ -146,6 +194,7 @@ inline void springDashpotSlider(double kn, double kt, double etaN, double etaT, 
                                 Spring& h, ContactForce& f) {
   const double fn = kn * p.delta - etaN * p.vn;
   f.normal = fn < 0.0 ? 0.0 : fn;
+  f.kt = kt;
   coulombSpring<Branchless>(h, p, kt, etaT, p.mu * f.normal, f);
 }
 

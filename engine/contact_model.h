@@ -34,7 +34,8 @@ class ContactModel {
 };
 
 struct ContactLawEntry {
-  std::string name;
+  std::string name;                // `contact.model`, or `model+rolling` (with_rolling.h)
+  std::vector<double> historySwap;  // per history value: its factor when i and j swap
   void (*validate)(const SimParams&);            // its keys and the time-step rule
   CollisionPeriods (*periods)(const SimParams&);
   std::vector<double> (*fingerprint)(const SimParams&);
@@ -46,10 +47,18 @@ struct ContactLawEntry {
 bool registerContactLaw(const ContactLawEntry& entry);
 // The law named `model`; throws ParameterError("contact.model") naming the registered ones.
 const ContactLawEntry& contactLawEntry(const std::string& model);
+// The law of `p`: contact.model with its contact.rolling.model (none: the model alone);
+// throws ParameterError("contact.rolling.model") naming the rolling models of that law.
+const ContactLawEntry& contactLawEntry(const SimParams& p);
+// The contact models (names without a rolling part), and the rolling models one of them has
+// ("none" first).
 std::vector<std::string> contactLawNames();
+std::vector<std::string> rollingModelNames(const std::string& model);
 
-// The built-in laws' entries (defined beside their kernels' instantiations).
+// The built-in laws' entries (defined beside their kernels' instantiations), and those of the
+// built-in laws with each built-in rolling model (rolling_laws.cpp).
 ContactLawEntry linearLawEntry();
 ContactLawEntry hertzMindlinLawEntry();
+std::vector<ContactLawEntry> rollingLawEntries();
 
 }  // namespace drumseg

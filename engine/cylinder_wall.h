@@ -11,7 +11,8 @@ namespace drumseg {
 
 struct CylinderWall {
   double radius_m;
-  double mu;  // particle-cylinder friction
+  double mu;      // particle-cylinder friction
+  double muRoll;  // particle-cylinder rolling friction (a law with rolling)
 
   // Whether the sphere at (x, y, z) with radius r touches the wall (the fast path's test).
   bool touches(double x, double y, double, double r) const {

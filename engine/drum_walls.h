@@ -1,8 +1,8 @@
 // The drum's walls behind one interface: the cylinder and the two faceplates, one rigid body
 // turning about +z (a wall's velocity at a contact point c is Omega x c). Each wall is a shape
 // type with touches() (the fast path's test), contact() (overlap and normal) and overlap()
-// (energy), and its friction; the wall kernel (wall_kernel.h) visits them in order, and wall w
-// keeps its tangential spring in slot w of the particle's wall springs. A new wall shape is one
+// (energy), and its sliding and rolling friction; the wall kernel (wall_kernel.h) visits them in order, and wall w
+// keeps its contact history in slot w of the particle's wall histories. A new wall shape is one
 // new file beside cylinder_wall.h and faceplate_wall.h, and one more entry in forEach.
 #pragma once
 
@@ -23,9 +23,9 @@ struct DrumWalls {
   FaceplateWall<1> front;
 
   explicit DrumWalls(const SimParams& p)
-      : cylinder{p.drum.radius_m, p.material.muCylinder},
-        back{0.5 * p.drum.length_m, p.material.muFaceplate},
-        front{0.5 * p.drum.length_m, p.material.muFaceplate} {}
+      : cylinder{p.drum.radius_m, p.material.muCylinder, p.material.rollingCylinder},
+        back{0.5 * p.drum.length_m, p.material.muFaceplate, p.material.rollingFaceplate},
+        front{0.5 * p.drum.length_m, p.material.muFaceplate, p.material.rollingFaceplate} {}
 
   // f(w, wall) for every wall in slot order.
   template <class F>

@@ -32,7 +32,7 @@ void EngineCore::advanceClock() {
 
 void EngineCore::ensurePairBuffers() {
   if (static_cast<int>(pairBuffers.size()) < threads) pairBuffers.resize(threads);
-  for (auto& b : pairBuffers) b.ensure(list.maxRowEntries);
+  for (auto& b : pairBuffers) b.ensure(list.maxRowEntries, list.width);
 }
 
 void EngineCore::rebuildList(const ContactModel& model) {

@@ -38,6 +38,11 @@ struct EngineCore {
   explicit EngineCore(const SimParams& p);  // p validated by the caller
   std::size_t n() const { return store.n(); }
   void setRpm(double rpm);  // throws ParameterError("drum.rpm")
+  // The contact law's history layout (ContactLawEntry::historySwap), before any particle.
+  void setHistory(std::span<const double> swapSigns) {
+    list.setHistory(swapSigns);
+    store.historyWidth = list.width;
+  }
   void advanceClock();
   void ensurePairBuffers();
   // Rebuilds the neighbour list (timed) and derives what depends on it: the law's per-entry

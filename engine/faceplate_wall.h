@@ -12,6 +12,7 @@ struct FaceplateWall {
   static_assert(Side == -1 || Side == 1);
   double halfLength_m;  // L/2
   double mu;            // particle-faceplate friction
+  double muRoll;        // particle-faceplate rolling friction (a law with rolling)
 
   // r - (distance of the centre from the plate): r - (z + L/2) at the back, r - (L/2 - z) at
   // the front (the first engine's expressions, so the bits stay).

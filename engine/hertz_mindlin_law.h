@@ -37,6 +37,7 @@
 #include <vector>
 
 #include "engine/contact_law.h"
+#include "engine/parameter_checks.h"
 
 namespace drumseg {
 
@@ -65,6 +66,10 @@ inline double mindlinEffectiveShearModulus(double youngs_Pa, double poisson) {
 
 struct HertzMindlinLaw {
   static constexpr const char* kName = "hertz_mindlin";
+  // History: the tangential spring; no couple.
+  static constexpr int kHistoryWidth = 3;
+  static constexpr std::array<double, 3> kHistorySwap = kTangentialSwap;
+  static constexpr bool kCouple = false;
   static constexpr double kTimeStepShare = 0.1;  // of the smaller of T_R and t_H
 
   struct Coefficients {
@@ -98,21 +103,41 @@ struct HertzMindlinLaw {
     const double etaN = c.damping * std::sqrt(sn * mEff), etaT = c.damping * std::sqrt(st * mEff);
     contact::springDashpotSlider<Branchless>(kn, st, etaN, etaT, p, h, f);
   }
-  static void pair(const Coefficients& c, double mEff, double ri, double rj, const ContactPoint& p, Spring& h,
+  static void pair(const Coefficients& c, double mEff, double ri, double rj, const ContactPoint& p, double* h,
                    ContactForce& f) {
-    force<true>(c, mEff, ri * rj / (ri + rj), p, h, f);
+    Spring s = springAt(h);
+    force<true>(c, mEff, ri * rj / (ri + rj), p, s, f);
+    storeSpring(s, h);
   }
-  static void wall(const Coefficients& c, double m, double r, const ContactPoint& p, Spring& h, ContactForce& f) {
-    force<false>(c, m, r, p, h, f);
+  static void wall(const Coefficients& c, double m, double r, const ContactPoint& p, double* h, ContactForce& f) {
+    Spring s = springAt(h);
+    force<false>(c, m, r, p, s, f);
+    storeSpring(s, h);
   }
 
   // 8/15 E* sqrt(R*) delta^(5/2) (the work of F_n) + 1/2 S_t |h|^2.
   static double pairEnergy(const Coefficients& c, double, double, double ri, double rj, double delta,
-                           const Spring& h) {
-    return energy(c, ri * rj / (ri + rj), delta, h);
+                           const double* h) {
+    return energy(c, ri * rj / (ri + rj), delta, springAt(h));
   }
-  static double wallEnergy(const Coefficients& c, double, double r, double delta, const Spring& h) {
-    return energy(c, r, delta, h);
+  static double wallEnergy(const Coefficients& c, double, double r, double delta, const double* h) {
+    return energy(c, r, delta, springAt(h));
+  }
+
+  // The tangential stiffness S_t of a contact (a rolling spring's, with_rolling.h), and the
+  // largest of a pair type: at the deepest overlap of an undamped Hertz impact at the
+  // characteristic speed v, delta = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5) (Johnson 1985, 11.4).
+  static double pairTangentialStiffness(const Coefficients& c, double, double, double ri, double rj, double delta) {
+    return 8.0 * c.gStar * std::sqrt(ri * rj / (ri + rj) * delta);
+  }
+  static double wallTangentialStiffness(const Coefficients& c, double, double r, double delta) {
+    return 8.0 * c.gStar * std::sqrt(r * delta);
+  }
+  static double tangentialStiffness(const SimParams& p, const PairType& t) {
+    const Coefficients c = coefficients(p);
+    const double v = impactSpeed_mps(p);
+    const double delta = std::pow(15.0 * t.mEff_kg * v * v / (16.0 * c.eStar * std::sqrt(t.rEff_m)), 0.4);
+    return 8.0 * c.gStar * std::sqrt(t.rEff_m * delta);
   }
 
  private:

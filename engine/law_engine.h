@@ -67,6 +67,7 @@ class LawEngine final : public ContactModel {
   }
 
   double contactEnergy(const EngineCore& core) const override {
+    constexpr int W = Law::kHistoryWidth;
     const ParticleStore& ps = core.store;
     const NeighbourList& list = core.list;
     double e = 0.0;
@@ -76,8 +77,7 @@ class LawEngine final : public ContactModel {
       core.walls.forEach([&](int w, const auto& wall) {
         const double delta = wall.overlap(x, y, z, r);
         if (delta <= 0.0) return;
-        const double* xi = &ps.wallXi[kWallSlots * i + 3 * w];
-        e += Law::wallEnergy(coef_, ps.mass[i], r, delta, Spring{xi[0], xi[1], xi[2]});
+        e += Law::wallEnergy(coef_, ps.mass[i], r, delta, &ps.wallXi[kWalls * W * i + W * w]);
       });
       if (!list.valid) continue;
       for (std::int32_t q = list.offset[i]; q < list.offset[i + 1]; ++q) {
@@ -86,8 +86,7 @@ class LawEngine final : public ContactModel {
         const double dx = x - kj[0], dy = y - kj[1], dz = z - kj[2];
         const double delta = r + kj[3] - std::sqrt(dx * dx + dy * dy + dz * dz);
         if (delta <= 0.0) continue;
-        const double* h = &list.hist[3 * q];
-        e += Law::pairEnergy(coef_, ps.mass[i], ps.mass[j], r, kj[3], delta, Spring{h[0], h[1], h[2]});
+        e += Law::pairEnergy(coef_, ps.mass[i], ps.mass[j], r, kj[3], delta, &list.hist[W * q]);
       }
     }
     return e;
@@ -154,7 +153,7 @@ class LawEngine final : public ContactModel {
   template <bool Record>
   void initialForcesT(EngineCore& core) const {
     const std::int64_t np = static_cast<std::int64_t>(core.n());
-    if (Record) core.store.wallRecord.resize(kWallSlots * core.n(), 0.0);
+    if (Record) core.store.wallRecord.resize(kWallRecordSlots * core.n(), 0.0);
 #pragma omp parallel for schedule(dynamic, kParticleChunk) num_threads(core.threads)
     for (std::int64_t i = 0; i < np; ++i) bodyForce<Law, false, Record>(core, coef_, i);
     core.ensurePairBuffers();
@@ -174,7 +173,7 @@ class LawEngine final : public ContactModel {
   // is then not whole: some slabs may have advanced into the next step).
   template <bool Record>
   void runT(EngineCore& core, std::int64_t nSteps) const {
-    if (Record) core.store.wallRecord.resize(kWallSlots * core.n(), 0.0);
+    if (Record) core.store.wallRecord.resize(kWallRecordSlots * core.n(), 0.0);
     const double halfSkin = 0.5 * core.params.integration.skin_m;
     const std::int64_t np = static_cast<std::int64_t>(core.n());
     const double dt = core.params.integration.dt_s, half = 0.5 * dt;
@@ -203,7 +202,8 @@ class LawEngine final : public ContactModel {
 // The registry entry of a law type.
 template <ContactLaw Law>
 ContactLawEntry lawEntry() {
-  return {Law::kName, &Law::validate, &Law::periods, &Law::fingerprint,
+  return {std::string(Law::kName), std::vector<double>(Law::kHistorySwap.begin(), Law::kHistorySwap.end()),
+          &Law::validate, &Law::periods, &Law::fingerprint,
           [](const SimParams& p) -> std::unique_ptr<ContactModel> { return std::make_unique<LawEngine<Law>>(p); }};
 }
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "engine/contact_law.h"
+#include "engine/parameter_checks.h"
 
 namespace drumseg {
 
@@ -35,6 +36,10 @@ inline double stiffnessForPeriod(double mass_kg, double period_s, double restitu
 // What both stiffness modes share: the name, the checks, the periods, the fingerprint.
 struct LinearLawParams {
   static constexpr const char* kName = "linear";
+  // History: the tangential spring; no couple (no rolling resistance, paper eq. 7).
+  static constexpr int kHistoryWidth = 3;
+  static constexpr std::array<double, 3> kHistorySwap = kTangentialSwap;
+  static constexpr bool kCouple = false;
   // The time step may not exceed this share of the smallest collision period (the paper's
   // rule, after Ting & Corkum).
   static constexpr double kTimeStepShare = 0.1;
@@ -97,21 +102,41 @@ struct LinearLaw : LinearLawParams {
     }
     contact::springDashpotSlider<Branchless>(kn, kt, etaN, etaT, p, h, f);
   }
-  static void pair(const Coefficients& c, double term, double, double, const ContactPoint& p, Spring& h,
+  static void pair(const Coefficients& c, double term, double, double, const ContactPoint& p, double* h,
                    ContactForce& f) {
-    springDashpot<true>(c, term, p, h, f);
+    Spring s = springAt(h);
+    springDashpot<true>(c, term, p, s, f);
+    storeSpring(s, h);
   }
-  static void wall(const Coefficients& c, double m, double, const ContactPoint& p, Spring& h, ContactForce& f) {
-    springDashpot<false>(c, wallTerm(m), p, h, f);
+  static void wall(const Coefficients& c, double m, double, const ContactPoint& p, double* h, ContactForce& f) {
+    Spring s = springAt(h);
+    springDashpot<false>(c, wallTerm(m), p, s, f);
+    storeSpring(s, h);
   }
 
   // 1/2 kn delta^2 + 1/2 kt |h|^2.
   static double pairEnergy(const Coefficients& c, double mi, double mj, double, double, double delta,
-                           const Spring& h) {
-    return energy(c, mi * mj / (mi + mj), delta, h);
+                           const double* h) {
+    return energy(c, mi * mj / (mi + mj), delta, springAt(h));
   }
-  static double wallEnergy(const Coefficients& c, double m, double, double delta, const Spring& h) {
-    return energy(c, m, delta, h);
+  static double wallEnergy(const Coefficients& c, double m, double, double delta, const double* h) {
+    return energy(c, m, delta, springAt(h));
+  }
+
+  // The tangential stiffness kt of a contact (a rolling spring's, with_rolling.h), and the
+  // largest of a pair type (the time-step rule).
+  static double pairTangentialStiffness(const Coefficients& c, double mi, double mj, double, double, double) {
+    if constexpr (PerPairStiffness) return c.ktOverKn * c.knPerMass * (mi * mj / (mi + mj));
+    else return c.kt;
+  }
+  static double wallTangentialStiffness(const Coefficients& c, double m, double, double) {
+    if constexpr (PerPairStiffness) return c.ktOverKn * c.knPerMass * m;
+    else return c.kt;
+  }
+  static double tangentialStiffness(const SimParams& p, const PairType& t) {
+    if (p.contact.collisionTime_s > 0.0)
+      return p.contact.ktOverKn * contact::stiffnessForPeriod(t.mEff_kg, p.contact.collisionTime_s, p.material.restitution);
+    return p.contact.kt_Npm;
   }
 
  private:

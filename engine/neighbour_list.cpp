@@ -82,12 +82,12 @@ void NeighbourList::rebuild(ParticleStore& store, const SimParams& params, int t
   if (total > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
     throw std::runtime_error("neighbour list exceeds 2^31 entries");
   nbr.resize(total);
-  hist.resize(3 * total);
+  hist.resize(static_cast<std::size_t>(width) * total);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (int s = 0; s < gridNx; ++s) {
     const std::size_t at = offset[slabBegin[s]];
     std::copy(slabNbr_[s].begin(), slabNbr_[s].begin() + slabEntries_[s], nbr.begin() + at);
-    std::copy(slabHist_[s].begin(), slabHist_[s].begin() + 3 * slabEntries_[s], hist.begin() + 3 * at);
+    std::copy(slabHist_[s].begin(), slabHist_[s].begin() + width * slabEntries_[s], hist.begin() + width * at);
   }
   valid = true;
   historyKept = false;
@@ -184,8 +184,8 @@ void NeighbourList::buildSlab(int s, const ParticleStore& store, const SimParams
 // rows are visited almost in order. Old indices >= prevN are particles added since.
 void NeighbourList::findSprings(int s, std::int32_t prevN) {
   auto& hs = slabHist_[s];
-  const std::size_t used = static_cast<std::size_t>(slabEntries_[s]);
-  if (hs.size() < 3 * used) hs.resize(std::max(2 * hs.size(), 3 * used));
+  const std::size_t used = static_cast<std::size_t>(slabEntries_[s]), w = static_cast<std::size_t>(width);
+  if (hs.size() < w * used) hs.resize(std::max(2 * hs.size(), w * used));
   const std::int32_t* nb = slabNbr_[s].data();
   const std::int32_t* cnt = slabCount_[s].data();
   std::size_t q = 0;
@@ -194,16 +194,16 @@ void NeighbourList::findSprings(int s, std::int32_t prevN) {
     for (std::int32_t e = 0; e < cnt[i - slabBegin[s]]; ++e, ++q) {
       const std::int32_t oj = perm_[nb[q]];
       const std::int32_t lo = std::min(oi, oj), hi = std::max(oi, oj);
-      double* h = &hs[3 * q];
-      h[0] = h[1] = h[2] = 0.0;
+      double* h = &hs[w * q];
+      std::fill_n(h, w, 0.0);
       if (hi >= prevN) continue;
       for (std::int32_t m = prevOffset_[lo]; m < prevOffset_[lo + 1]; ++m) {
         if (prevNbr_[m] != hi) continue;
-        const double* v = &prevHist_[3 * m];
-        // A zero spring stays +0 (no -0 from the sign), as a fresh contact's.
-        if (v[0] != 0.0 || v[1] != 0.0 || v[2] != 0.0) {
-          const double sign = oi == lo ? 1.0 : -1.0;
-          for (int d = 0; d < 3; ++d) h[d] = sign * v[d];
+        const double* v = &prevHist_[w * m];
+        // A zero history stays +0 (no -0 from a sign), as a fresh contact's.
+        if (std::any_of(v, v + w, [](double x) { return x != 0.0; })) {
+          const bool turned = oi != lo;
+          for (std::size_t d = 0; d < w; ++d) h[d] = turned ? swapSign[d] * v[d] : 1.0 * v[d];
         }
         break;
       }

@@ -5,11 +5,14 @@
 // unit of the threads' work, see sweep.h) and half that in z, stored z fastest. The list is a
 // flat half list (CSR: offset per particle, neighbour indices), every pair once with j > i,
 // within r_i + r_j + skin, so it reaches from a slab only into the same or the next one. The
-// springs live beside it (3 doubles per entry: the spring of i relative to j) and are found
-// again at a rebuild in the old list by the pair's old indices.
+// contact law's history lives beside it (`width` doubles per entry, as the law declares: the
+// tangential spring of i relative to j, a rolling spring, ...) and is found again at a rebuild
+// in the old list by the pair's old indices, each value multiplied by its `swapSign` when the
+// pair's order turned.
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "engine/huge_page_allocator.h"
@@ -21,13 +24,15 @@ namespace drumseg {
 struct NeighbourList {
   HugeArray<std::int32_t> offset;  // n + 1
   HugeArray<std::int32_t> nbr;
-  HugeArray<double> hist;          // 3 per entry
+  HugeArray<double> hist;          // width per entry
   HugeArray<double> pairTerm;      // per entry: the contact law's constant (ContactLaw::pairTerm)
   std::vector<std::int32_t> slabBegin;  // particle index range of each x slab
   std::vector<std::int32_t> cellStart;  // particle index range of each cell
   int gridNx = 1, gridNy = 1, gridNz = 1;
   double cellX = 1, cellY = 1, cellZ = 1;
   int maxRowEntries = 0;  // most entries of one particle
+  int width = 3;                            // history values per entry (ContactLaw::kHistoryWidth)
+  std::vector<double> swapSign{-1, -1, -1};  // per value: its factor when i and j swap
   bool valid = false;
   // addParticle appends particles, so the list of the particles before it stays valid for
   // finding their springs again at the next rebuild (valid is false meanwhile).
@@ -36,6 +41,11 @@ struct NeighbourList {
   double rebuildSeconds = 0;  // wall time of the rebuilds (EngineCore::rebuildList), for the benchmark
 
   int slabs() const { return gridNx; }
+  // The law's history layout; before any entry exists.
+  void setHistory(std::span<const double> signs) {
+    width = static_cast<int>(signs.size());
+    swapSign.assign(signs.begin(), signs.end());
+  }
   // Re-sorts `store` by cell and builds the list; the springs of continuing contacts are
   // carried over. pairTerm is left to the contact law (ContactModel::listChanged).
   void rebuild(ParticleStore& store, const SimParams& params, int threads);

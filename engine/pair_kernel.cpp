@@ -101,18 +101,20 @@ int distancePass(const double* __restrict P, const std::int32_t* __restrict row,
 
 namespace {
 
-// Pass 3: forces and torques back to the particles, springs back to the list. Particle i's own
+// Pass 3: forces and torques back to the particles, history (springs) back to the list. Particle i's own
 // sums run over its contacts in list order, starting from zero, and are added to its record
 // after the chunk; j's share is subtracted in list order. Segmented sums without a branch:
 // `acc` restarts at each new i and its running value is stored for i (the last store wins).
 // Since j > i for every entry, this is the order of the plain loop
 //   for i: { for k: { fi += f; F[j] -= f; }  F[i] += fi; }
 
-template <bool Update>
+// Width: the history values per slot, a constant for the laws' usual widths (0, 3, 6), else
+// -1 and the run-time `width`.
+template <bool Update, int Width>
 void scatterOut(const std::int32_t* __restrict slotI, const std::int32_t* __restrict slotJ,
                        const std::int32_t* __restrict slotK, const double* __restrict out,
                        std::size_t stride, double* __restrict acc, int m, std::int32_t i0, int nParticles,
-                       double* __restrict K, double* __restrict H) {
+                       double* __restrict K, double* __restrict H, int width) {
   const double* __restrict fx = out + PairBuffers::Fx * stride;
   const double* __restrict fy = out + PairBuffers::Fy * stride;
   const double* __restrict fz = out + PairBuffers::Fz * stride;
@@ -122,9 +124,7 @@ void scatterOut(const std::int32_t* __restrict slotI, const std::int32_t* __rest
   const double* __restrict tjx = out + PairBuffers::Tjx * stride;
   const double* __restrict tjy = out + PairBuffers::Tjy * stride;
   const double* __restrict tjz = out + PairBuffers::Tjz * stride;
-  const double* __restrict hx = out + PairBuffers::Hx * stride;
-  const double* __restrict hy = out + PairBuffers::Hy * stride;
-  const double* __restrict hz = out + PairBuffers::Hz * stride;
+  const double* __restrict h = out + PairBuffers::history(0) * stride;
   for (int q = 0; q < 6 * nParticles; ++q) acc[q] = 0.0;
   double ax = 0, ay = 0, az = 0, bx = 0, by = 0, bz = 0;
   std::int32_t prev = -1;
@@ -154,9 +154,8 @@ void scatterOut(const std::int32_t* __restrict slotI, const std::int32_t* __rest
     kj[kTrq + 2] -= tjz[c];
     if constexpr (Update) {
       const std::int32_t k = slotK[c];
-      H[3 * k] = hx[c];
-      H[3 * k + 1] = hy[c];
-      H[3 * k + 2] = hz[c];
+      const int w = Width >= 0 ? Width : width;
+      for (int d = 0; d < w; ++d) H[w * k + d] = h[d * stride + c];
     }
   }
   for (int q = 0; q < nParticles; ++q) {
@@ -174,12 +173,20 @@ void scatterOut(const std::int32_t* __restrict slotI, const std::int32_t* __rest
 }  // namespace
 
 template <bool Update>
-void scatterPass(PairBuffers& b, int m, std::int32_t i0, int nParticles, double* K, double* H) {
-  scatterOut<Update>(b.i.data(), b.j.data(), b.k.data(), b.field(0), b.capacity, b.acc.data(), m, i0,
-                     nParticles, K, H);
+void scatterPass(PairBuffers& b, int m, std::int32_t i0, int nParticles, double* K, double* H, int width) {
+  auto run = [&]<int Width>() {
+    scatterOut<Update, Width>(b.i.data(), b.j.data(), b.k.data(), b.field(0), b.capacity, b.acc.data(), m, i0,
+                              nParticles, K, H, width);
+  };
+  switch (width) {
+    case 0: return run.template operator()<0>();
+    case 3: return run.template operator()<3>();
+    case 6: return run.template operator()<6>();
+    default: return run.template operator()<-1>();
+  }
 }
 
-template void scatterPass<true>(PairBuffers&, int, std::int32_t, int, double*, double*);
-template void scatterPass<false>(PairBuffers&, int, std::int32_t, int, double*, double*);
+template void scatterPass<true>(PairBuffers&, int, std::int32_t, int, double*, double*, int);
+template void scatterPass<false>(PairBuffers&, int, std::int32_t, int, double*, double*, int);
 
 }  // namespace drumseg

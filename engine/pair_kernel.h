@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "engine/contact_kinematics.h"
 #include "engine/contact_law.h"
 #include "engine/engine_core.h"
 #include "engine/pair_buffers.h"
@@ -29,43 +30,38 @@ int distancePass(const double* __restrict P, const std::int32_t* __restrict row,
                  std::int32_t k0, std::int32_t k1, std::int32_t* __restrict slotK, std::int32_t* __restrict slotI,
                  std::int32_t* __restrict slotJ, std::int32_t* __restrict clear, int& nClearOut, bool portable);
 
-// Pass 3 for the m slots of the chunk of particles i0..i0+nParticles-1 (Update: the springs
-// back to the list too).
+// Pass 3 for the m slots of the chunk of particles i0..i0+nParticles-1 (Update: the width
+// history values of each slot back to the list too).
 template <bool Update>
-void scatterPass(PairBuffers& b, int m, std::int32_t i0, int nParticles, double* K, double* H);
+void scatterPass(PairBuffers& b, int m, std::int32_t i0, int nParticles, double* K, double* H, int width);
 
 // Inputs of pass 2 for the slots of one chunk.
 struct ContactLawArgs {
-  const double* P;   // records: x, y, z, r
-  const double* V;   // records + kVel
-  const double* W;   // records + kOmg
+  const double* K;   // records (ParticleStore layout)
   const double* PM;  // per list entry: the law's pair term
-  const double* H;   // per list entry: tangential springs
+  const double* H;   // per list entry: the law's history, width values each
   const std::int32_t* slotI;
   const std::int32_t* slotJ;
   const std::int32_t* slotK;
   double* out;         // PairBuffers::field(0)
   std::size_t stride;  // PairBuffers::capacity
-  double dt, mu;
+  double dt, mu, muRoll;
 };
 
-// Pass 2: the common kinematics of each slot (normal, overlap, levers to the contact point in
-// the middle of the overlap, relative surface velocity), the law's force, the torques
-// (paper eq. 7: T = L x F_t). Branch-free, so that it vectorises.
+// Pass 2: the kinematics of each slot (contact_kinematics.h), the law's force (and couple),
+// the torques (paper eq. 7: T = L x F_t, plus the law's couple). Branch-free, so that it
+// vectorises.
 template <ContactLaw Law>
 [[gnu::always_inline]] inline void contactLawBody(const ContactLawArgs& a, const typename Law::Coefficients& coef,
                                                   int m) {
-  const double* __restrict P = a.P;
-  const double* __restrict V = a.V;
-  const double* __restrict W = a.W;
+  constexpr int W = Law::kHistoryWidth;
+  const double* __restrict K = a.K;
   const double* __restrict PM = a.PM;
   const double* __restrict H = a.H;
   const std::int32_t* __restrict slotI = a.slotI;
   const std::int32_t* __restrict slotJ = a.slotJ;
   const std::int32_t* __restrict slotK = a.slotK;
-  double* __restrict hxA = a.out + PairBuffers::Hx * a.stride;
-  double* __restrict hyA = a.out + PairBuffers::Hy * a.stride;
-  double* __restrict hzA = a.out + PairBuffers::Hz * a.stride;
+  double* __restrict hA = a.out + PairBuffers::history(0) * a.stride;
   double* __restrict fxA = a.out + PairBuffers::Fx * a.stride;
   double* __restrict fyA = a.out + PairBuffers::Fy * a.stride;
   double* __restrict fzA = a.out + PairBuffers::Fz * a.stride;
@@ -77,50 +73,43 @@ template <ContactLaw Law>
   double* __restrict tjzA = a.out + PairBuffers::Tjz * a.stride;
   double* __restrict deltaA = a.out + PairBuffers::Delta * a.stride;
   double* __restrict minRA = a.out + PairBuffers::MinR * a.stride;
-  const double dt = a.dt, mu = a.mu;
+  const std::size_t stride = a.stride;
+  const double dt = a.dt, mu = a.mu, muRoll = a.muRoll;
   const typename Law::Coefficients lc = coef;  // a local copy: its fields stay in registers
 #pragma omp simd
   for (int c = 0; c < m; ++c) {
     const std::int32_t pi = slotI[c], pj = slotJ[c], k = slotK[c];
-    const double dx = P[kStride * pi] - P[kStride * pj], dy = P[kStride * pi + 1] - P[kStride * pj + 1];
-    const double dz = P[kStride * pi + 2] - P[kStride * pj + 2];
-    const double ri = P[kStride * pi + 3], rj = P[kStride * pj + 3];
-    const double rsum = ri + rj;
-    const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const double invD = 1.0 / d;
-    const double nx = dx * invD, ny = dy * invD, nz = dz * invD;  // from j to i
-    const double delta = rsum - d;
-    // Levers to the contact point in the middle of the overlap.
-    const double li = ri - 0.5 * delta, lj = rj - 0.5 * delta;
-    const double sx = li * W[kStride * pi] + lj * W[kStride * pj];
-    const double sy = li * W[kStride * pi + 1] + lj * W[kStride * pj + 1];
-    const double sz = li * W[kStride * pi + 2] + lj * W[kStride * pj + 2];
-    // Relative surface velocity at the contact: v_i - v_j - (li w_i + lj w_j) x n.
-    const double vrx = V[kStride * pi] - V[kStride * pj] - (sy * nz - sz * ny);
-    const double vry = V[kStride * pi + 1] - V[kStride * pj + 1] - (sz * nx - sx * nz);
-    const double vrz = V[kStride * pi + 2] - V[kStride * pj + 2] - (sx * ny - sy * nx);
-    const double vn = vrx * nx + vry * ny + vrz * nz;
-    Spring h{H[3 * k], H[3 * k + 1], H[3 * k + 2]};
+    const PairContact q = pairContact<Law::kCouple>(K + kStride * pi, K + kStride * pj, mu, muRoll, dt);
+    const ContactPoint& p = q.point;
+    HistoryArray<Law> h;
+    for (int d = 0; d < W; ++d) h[d] = H[W * k + d];
     ContactForce f;
-    const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
-    Law::pair(lc, PM[k], ri, rj, ContactPoint{delta, nx, ny, nz, vn, vtx, vty, vtz, mu, dt}, h, f);
+    Law::pair(lc, PM[k], q.ri, q.rj, p, h.data(), f);
     const double fn = f.normal, ftx = f.tx, fty = f.ty, ftz = f.tz;
-    hxA[c] = h.x;
-    hyA[c] = h.y;
-    hzA[c] = h.z;
-    fxA[c] = fn * nx + ftx;
-    fyA[c] = fn * ny + fty;
-    fzA[c] = fn * nz + ftz;
-    // eq. 7 for both: T_i = (-li n) x F_t, T_j = (lj n) x (-F_t).
-    const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
-    tixA[c] = li * cx;
-    tiyA[c] = li * cy;
-    tizA[c] = li * cz;
-    tjxA[c] = lj * cx;
-    tjyA[c] = lj * cy;
-    tjzA[c] = lj * cz;
-    deltaA[c] = delta;
-    minRA[c] = std::min(ri, rj);
+    for (int d = 0; d < W; ++d) hA[d * stride + c] = h[d];
+    fxA[c] = fn * p.nx + ftx;
+    fyA[c] = fn * p.ny + fty;
+    fzA[c] = fn * p.nz + ftz;
+    // eq. 7 for both: T_i = (-li n) x F_t, T_j = (lj n) x (-F_t) (pass 3 subtracts these);
+    // the law's couple M acts on i and -M on j.
+    const double cx = p.ny * ftz - p.nz * fty, cy = p.nz * ftx - p.nx * ftz, cz = p.nx * fty - p.ny * ftx;
+    if constexpr (Law::kCouple) {
+      tixA[c] = q.li * cx - f.mx;
+      tiyA[c] = q.li * cy - f.my;
+      tizA[c] = q.li * cz - f.mz;
+      tjxA[c] = q.lj * cx + f.mx;
+      tjyA[c] = q.lj * cy + f.my;
+      tjzA[c] = q.lj * cz + f.mz;
+    } else {
+      tixA[c] = q.li * cx;
+      tiyA[c] = q.li * cy;
+      tizA[c] = q.li * cz;
+      tjxA[c] = q.lj * cx;
+      tjyA[c] = q.lj * cy;
+      tjzA[c] = q.lj * cz;
+    }
+    deltaA[c] = p.delta;
+    minRA[c] = std::min(q.ri, q.rj);
   }
 }
 
@@ -162,10 +151,9 @@ void pairSlab(EngineCore& core, const typename Law::Coefficients& coef, int s, P
   std::int32_t* row = b.row.data();
   const std::int32_t* OFF = list.offset.data();
   double* H = list.hist.data();
+  constexpr int W = Law::kHistoryWidth;
   ContactLawArgs law;
-  law.P = kin;
-  law.V = kin + kVel;
-  law.W = kin + kOmg;
+  law.K = kin;
   law.PM = list.pairTerm.data();
   law.H = H;
   law.slotI = slotI;
@@ -175,6 +163,7 @@ void pairSlab(EngineCore& core, const typename Law::Coefficients& coef, int s, P
   law.stride = b.capacity;
   law.dt = params.integration.dt_s;
   law.mu = params.material.muParticle;
+  law.muRoll = params.material.rollingParticle;
   const double* deltaA = b.field(PairBuffers::Delta);
   const double* minRA = b.field(PairBuffers::MinR);
   const std::int32_t end = slabBegin[s + 1];
@@ -196,7 +185,8 @@ void pairSlab(EngineCore& core, const typename Law::Coefficients& coef, int s, P
     const int m = distancePass(kin, row, list.nbr.data(), k0, k1, slotK, slotI, slotJ,
                                clear, nClear, core.portableDistance);
     if constexpr (Update) {
-      for (int q = 0; q < nClear; ++q) H[3 * clear[q]] = H[3 * clear[q] + 1] = H[3 * clear[q] + 2] = 0.0;
+      for (int q = 0; q < nClear; ++q)
+        for (int d = 0; d < W; ++d) H[W * clear[q] + d] = 0.0;
     }
     // Pass 2, on whole vectors: the slots past m repeat the first contact (their results are
     // not used), so no scalar remainder loop runs.
@@ -217,7 +207,7 @@ void pairSlab(EngineCore& core, const typename Law::Coefficients& coef, int s, P
                              std::max(idOf[p], idOf[j]), deltaA[c] / minRA[c], overlapFraction);
         }
     }
-    scatterPass<Update>(b, m, i0, i - i0, kin, H);
+    scatterPass<Update>(b, m, i0, i - i0, kin, H, W);
   }
 }
 

@@ -51,8 +51,8 @@ void SimParams::validate() const {
                false);
   requireRange("integration.threads", integration.threads, 0.0, false, 4096.0, false);
 
-  // The contact law's own keys and its time-step rule.
-  contactLawEntry(contact.model).validate(*this);
+  // The contact law's own keys and its time-step rule (with its rolling model's).
+  contactLawEntry(*this).validate(*this);
 }
 
 void FillParams::validate() const {
@@ -66,9 +66,9 @@ void FillParams::validate() const {
 double CollisionPeriods::smallest_s() const {
   return std::min({bigBigNormal_s, bigBigTangential_s, smallSmallNormal_s, smallSmallTangential_s,
                    bigSmallNormal_s, bigSmallTangential_s, bigWallNormal_s, bigWallTangential_s,
-                   smallWallNormal_s, smallWallTangential_s});
+                   smallWallNormal_s, smallWallTangential_s, rollingSpring_s});
 }
 
-CollisionPeriods collisionPeriodsOf(const SimParams& p) { return contactLawEntry(p.contact.model).periods(p); }
+CollisionPeriods collisionPeriodsOf(const SimParams& p) { return contactLawEntry(p).periods(p); }
 
 }  // namespace drumseg

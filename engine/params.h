@@ -42,14 +42,27 @@ struct MaterialParams {
   double muParticle = 0.4;      // particle-particle sliding friction
   double muCylinder = 0.9;      // particle-cylinder wall
   double muFaceplate = 0.4;     // particle-faceplate (both plates)
+  // Rolling friction coefficients mu_r (dimensionless, >= 0): the rolling torque is limited to
+  // mu_r R* |F_n|. Used only with a rolling model (contact.rolling.model), none by default.
+  double rollingParticle = 0.0;   // particle-particle
+  double rollingCylinder = 0.0;   // particle-cylinder
+  double rollingFaceplate = 0.0;  // particle-faceplate (both plates)
 };
 
 // The contact law (engine/contact_model.h lists the registered ones) and its parameters.
 // `linear` (the paper's): fixed kn/kt (N/m) for every pair, or, when collisionTime_s > 0, each
 // pair's kn from that normal collision period and its effective mass (kt = ktOverKn * kn).
 // `hertz_mindlin`: Young's modulus and Poisson ratio of the beads (and walls).
+// Rolling resistance (with_rolling.h): "none" (the paper's), "epsd2" (an elastic-plastic
+// rolling spring, k_r = k_t R*^2, no dashpot) or "cdt" (a constant torque mu_r R* |F_n|
+// against the relative rolling).
+struct RollingParams {
+  std::string model = "none";
+};
+
 struct ContactParams {
   std::string model = "linear";
+  RollingParams rolling;
   double kn_Npm = 80.0;
   double kt_Npm = 80.0 * 2.0 / 7.0;
   double collisionTime_s = 0.0;  // > 0: derive kn per pair from it

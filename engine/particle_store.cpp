@@ -13,9 +13,9 @@ void ParticleStore::add(const Eigen::Vector3d& position, double radius_m, Specie
   kin.insert(kin.end(), {position.x(), position.y(), position.z(), radius_m, velocity.x(), velocity.y(),
                          velocity.z(), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0});
   built.insert(built.end(), {position.x(), position.y(), position.z()});
-  wallXi.insert(wallXi.end(), kWallSlots, 0.0);
+  wallXi.insert(wallXi.end(), wallSlots(), 0.0);
   wallMask.push_back(0);
-  if (recordWall) wallRecord.insert(wallRecord.end(), kWallSlots, 0.0);
+  if (recordWall) wallRecord.insert(wallRecord.end(), kWallRecordSlots, 0.0);
   mass.push_back(m);
   invMass.push_back(1.0 / m);
   invInertia.push_back(1.0 / (0.4 * m * radius_m * radius_m));  // I = 2/5 m r^2
@@ -41,11 +41,12 @@ void ParticleStore::permute(const std::vector<std::int32_t>& perm, int threads) 
   built.resize(3 * np);
   scanPoints.resize(4 * np);
   const bool rec = recordWall;
+  const int slots = wallSlots();
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int64_t i = 0; i < npi; ++i) {
     const std::int64_t q = perm[i];
     std::copy_n(&kin[kStride * q], kStride, &b.kin[kStride * i]);
-    std::copy_n(&wallXi[kWallSlots * q], kWallSlots, &b.wallXi[kWallSlots * i]);
+    std::copy_n(&wallXi[slots * q], slots, &b.wallXi[slots * i]);
     b.mass[i] = mass[q];
     b.invMass[i] = invMass[q];
     b.invInertia[i] = invInertia[q];
@@ -53,7 +54,7 @@ void ParticleStore::permute(const std::vector<std::int32_t>& perm, int threads) 
     b.idOf[i] = idOf[q];
     b.wallMask[i] = wallMask[q];
     indexOf[idOf[q]] = static_cast<std::int32_t>(i);
-    if (rec) std::copy_n(&wallRecord[kWallSlots * q], kWallSlots, &b.wallRecord[kWallSlots * i]);
+    if (rec) std::copy_n(&wallRecord[kWallRecordSlots * q], kWallRecordSlots, &b.wallRecord[kWallRecordSlots * i]);
     std::copy_n(&kin[kStride * q], 3, &built[3 * i]);
     std::copy_n(&kin[kStride * q], 4, &scanPoints[4 * i]);
   }
@@ -70,7 +71,7 @@ void ParticleStore::permute(const std::vector<std::int32_t>& perm, int threads) 
 
 void ParticleStore::recordWallForces(bool on) {
   recordWall = on;
-  wallRecord.assign(on ? kWallSlots * n() : 0, 0.0);
+  wallRecord.assign(on ? kWallRecordSlots * n() : 0, 0.0);
 }
 
 std::vector<double> ParticleStore::unpack(int offset, int width) const {

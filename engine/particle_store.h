@@ -17,8 +17,8 @@ namespace drumseg {
 
 // Record layout: x y z r | v | w | F | T, 16 doubles (F includes gravity and the walls).
 inline constexpr int kStride = 16, kVel = 4, kOmg = 7, kFrc = 10, kTrq = 13;
-// Wall springs per particle: kWalls walls x 3 doubles; the wall force record the same.
-inline constexpr int kWallSlots = 3 * kWalls;
+// The wall force record (tests) per particle: kWalls walls x (normal, tangential, overlap).
+inline constexpr int kWallRecordSlots = 3 * kWalls;
 
 struct ParticleStore {
   HugeArray<double> kin;  // records, kStride doubles each
@@ -28,12 +28,14 @@ struct ParticleStore {
   std::vector<std::int32_t> indexOf;  // id -> internal index
   HugeArray<double> built;            // x, y, z at the last rebuild: the skin test's reference
   HugeArray<double> scanPoints;       // x, y, z, r at the last rebuild: the candidate scan's input
-  HugeArray<double> wallXi;           // wall springs, kWallSlots per particle
-  HugeArray<std::uint8_t> wallMask;   // bit w: the spring of wall w may be non-zero
+  HugeArray<double> wallXi;           // wall histories (springs), wallSlots() per particle
+  HugeArray<std::uint8_t> wallMask;   // bit w: the history of wall w may be non-zero
   bool recordWall = false;            // tests: keep the wall contact forces of every step
-  std::vector<double> wallRecord;     // kWallSlots per particle: normal, tangential, overlap
+  std::vector<double> wallRecord;     // kWallRecordSlots per particle: normal, tangential, overlap
+  int historyWidth = 3;               // the contact law's history values per contact (before any add)
 
   std::size_t n() const { return mass.size(); }
+  int wallSlots() const { return kWalls * historyWidth; }
   double* record(std::size_t i) { return kin.data() + kStride * i; }
   const double* record(std::size_t i) const { return kin.data() + kStride * i; }
 

@@ -22,7 +22,9 @@ struct Simulation::Impl {
   const ContactLawEntry* law;
   std::unique_ptr<ContactModel> model;
 
-  explicit Impl(const SimParams& p) : core(validated(p)), law(&contactLawEntry(p.contact.model)), model(law->make(p)) {}
+  explicit Impl(const SimParams& p) : core(validated(p)), law(&contactLawEntry(p)), model(law->make(p)) {
+    core.setHistory(law->historySwap);
+  }
 
   static const SimParams& validated(const SimParams& p) {
     p.validate();
@@ -118,6 +120,7 @@ void Simulation::restore(const std::vector<std::uint8_t>& bytes) {
   // Into a fresh core (the caller's thread count: the slab colouring makes the result
   // independent of it), taken only once every check has passed.
   EngineCore t(s.core.params);
+  t.setHistory(s.law->historySwap);
   t.threads = s.core.threads;
   t.store.recordWall = s.core.store.recordWall;
   t.portableDistance = s.core.portableDistance;
@@ -151,18 +154,25 @@ std::vector<std::pair<std::int64_t, std::int64_t>> SimulationAccess::neighbourPa
   return out;
 }
 
+void SimulationAccess::setAngularVelocity(Simulation& sim, std::int64_t id, const Eigen::Vector3d& w_radps) {
+  EngineCore& s = sim.impl_->core;
+  double* k = s.store.record(s.store.indexOf.at(id));
+  for (int d = 0; d < 3; ++d) k[kOmg + d] = w_radps[d];
+  s.forcesValid = false;
+}
+
 void SimulationAccess::recordWallForces(Simulation& sim, bool on) { sim.impl_->core.store.recordWallForces(on); }
 
 WallContactForce SimulationAccess::lastWallForce(const Simulation& sim, std::int64_t id, Wall wall) {
   const ParticleStore& s = sim.impl_->core.store;
   if (!s.recordWall) throw std::logic_error("lastWallForce: recordWallForces is off");
-  const double* r = &s.wallRecord[kWallSlots * s.indexOf.at(id) + 3 * static_cast<int>(wall)];
+  const double* r = &s.wallRecord[kWallRecordSlots * s.indexOf.at(id) + 3 * static_cast<int>(wall)];
   return {r[0], r[1], r[2]};
 }
 
 Eigen::Vector3d SimulationAccess::wallSpring(const Simulation& sim, std::int64_t id, Wall wall) {
   const ParticleStore& s = sim.impl_->core.store;
-  const double* r = &s.wallXi[kWallSlots * s.indexOf.at(id) + 3 * static_cast<int>(wall)];
+  const double* r = &s.wallXi[s.wallSlots() * s.indexOf.at(id) + s.historyWidth * static_cast<int>(wall)];
   return {r[0], r[1], r[2]};
 }
 

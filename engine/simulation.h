@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <functional>
 #include <memory>
 #include <string>
@@ -44,6 +45,8 @@ struct CollisionPeriods {
   double bigSmallNormal_s, bigSmallTangential_s;
   double bigWallNormal_s, bigWallTangential_s;
   double smallWallNormal_s, smallWallTangential_s;
+  // The shortest half-period of a rolling spring (a law with epsd2 rolling), else infinite.
+  double rollingSpring_s = std::numeric_limits<double>::infinity();
   double smallest_s() const;
 };
 

@@ -24,6 +24,8 @@ class SimulationAccess {
  public:
   // Gravity as a vector (m/s^2); params() keep their -y convention for the study.
   static void setGravity(Simulation& sim, const Eigen::Vector3d& g_mps2);
+  // The spin of particle `id` (rad/s); the forces are recomputed at the next step.
+  static void setAngularVelocity(Simulation& sim, std::int64_t id, const Eigen::Vector3d& w_radps);
   // Rebuilds the neighbour list now and returns it as (lower id, higher id) pairs, sorted.
   static std::vector<std::pair<std::int64_t, std::int64_t>> neighbourPairs(Simulation& sim);
   // Records the wall contact forces of every step (off by default: a second instantiation of

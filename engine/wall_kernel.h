@@ -8,15 +8,18 @@
 #include <cmath>
 #include <cstdint>
 
+#include "engine/contact_kinematics.h"
 #include "engine/contact_law.h"
 #include "engine/engine_core.h"
 
 namespace drumseg {
 
-// Gravity and every wall for particle i. Update: the wall springs are advanced (a step), else
-// left as they are (the forces of a given state). Record: the contact forces are kept (tests).
+// Gravity and every wall for particle i. Update: the wall histories (springs) are advanced (a
+// step), else left as they are (the forces of a given state). Record: the contact forces are
+// kept (tests).
 template <ContactLaw Law, bool Update, bool Record>
 [[gnu::noinline]] void wallAndBody(EngineCore& core, const typename Law::Coefficients& coef, std::size_t i) {
+  constexpr int W = Law::kHistoryWidth;
   ParticleStore& ps = core.store;
   const SimParams& params = core.params;
   double* k = ps.record(i);
@@ -27,58 +30,52 @@ template <ContactLaw Law, bool Update, bool Record>
   if (core.walls.escaped(x, y, z))
     core.health.record(HealthLog::kEscaped, core.stepCount + 1, ps.idOf[i], -1, std::sqrt(x * x + y * y), std::abs(z));
   std::uint8_t mask = ps.wallMask[i];
-  double* springs = &ps.wallXi[kWallSlots * i];
-  double* recorded = Record ? &ps.wallRecord[kWallSlots * i] : nullptr;
+  double* histories = &ps.wallXi[kWalls * W * i];
+  double* recorded = Record ? &ps.wallRecord[kWallRecordSlots * i] : nullptr;
   const double limit = params.integration.maxOverlapFraction * r;
   core.walls.forEach([&](int w, const auto& wall) {
-    double* xi = springs + 3 * w;
+    double* xi = histories + W * w;
     const std::uint8_t bit = static_cast<std::uint8_t>(1u << w);
     if (!wall.touches(x, y, z, r)) {
-      if (Update && (mask & bit)) {  // a clear bit: the spring is zero already
-        xi[0] = xi[1] = xi[2] = 0.0;
+      if (Update && (mask & bit)) {  // a clear bit: the history is zero already
+        for (int d = 0; d < W; ++d) xi[d] = 0.0;
         mask &= static_cast<std::uint8_t>(~bit);
       }
       if constexpr (Record) recorded[3 * w] = recorded[3 * w + 1] = recorded[3 * w + 2] = 0.0;
       return;
     }
     const WallContact c = wall.contact(x, y, z, r);
-    const double delta = c.delta, nx = c.nx, ny = c.ny, nz = c.nz;
-    if (delta > limit)
-      core.health.record(HealthLog::kOverlap, core.stepCount + 1, ps.idOf[i], -1 - w, delta / r,
+    if (c.delta > limit)
+      core.health.record(HealthLog::kOverlap, core.stepCount + 1, ps.idOf[i], -1 - w, c.delta / r,
                          params.integration.maxOverlapFraction);
-    // Contact point c in the middle of the overlap; lever from the centre L = -l n.
-    const double l = r - 0.5 * delta;
-    const double cx = x - l * nx, cy = y - l * ny;
-    // The drum is one rigid body turning about +z: wall velocity at c is Omega x c.
-    const double vwx = -omega * cy, vwy = omega * cx;
-    const double wx = k[kOmg], wy = k[kOmg + 1], wz = k[kOmg + 2];
-    // Particle surface velocity at c: v + w x (-l n).
-    const double vrx = k[kVel] - l * (wy * nz - wz * ny) - vwx;
-    const double vry = k[kVel + 1] - l * (wz * nx - wx * nz) - vwy;
-    const double vrz = k[kVel + 2] - l * (wx * ny - wy * nx);
-    const double vn = vrx * nx + vry * ny + vrz * nz;
-    const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
-    Spring h{xi[0], xi[1], xi[2]};
+    double l = 0;
+    const ContactPoint p =
+        wallContact<Law::kCouple>(k, c, omega, wall.mu, wall.muRoll, params.integration.dt_s, l);
+    HistoryArray<Law> h;
+    for (int d = 0; d < W; ++d) h[d] = xi[d];
     ContactForce f;
-    Law::wall(coef, m, r, ContactPoint{delta, nx, ny, nz, vn, vtx, vty, vtz, wall.mu, params.integration.dt_s}, h, f);
+    Law::wall(coef, m, r, p, h.data(), f);
     if constexpr (Update) {
-      xi[0] = h.x;
-      xi[1] = h.y;
-      xi[2] = h.z;
+      for (int d = 0; d < W; ++d) xi[d] = h[d];
       mask |= bit;
     }
     const double fn = f.normal, ftx = f.tx, fty = f.ty, ftz = f.tz;
-    fx += fn * nx + ftx;
-    fy += fn * ny + fty;
-    fz += fn * nz + ftz;
-    // Paper eq. 7: T = L x F_t with L = -l n.
-    tx -= l * (ny * ftz - nz * fty);
-    ty -= l * (nz * ftx - nx * ftz);
-    tz -= l * (nx * fty - ny * ftx);
+    fx += fn * p.nx + ftx;
+    fy += fn * p.ny + fty;
+    fz += fn * p.nz + ftz;
+    // Paper eq. 7: T = L x F_t with L = -l n; then the law's couple.
+    tx -= l * (p.ny * ftz - p.nz * fty);
+    ty -= l * (p.nz * ftx - p.nx * ftz);
+    tz -= l * (p.nx * fty - p.ny * ftx);
+    if constexpr (Law::kCouple) {
+      tx += f.mx;
+      ty += f.my;
+      tz += f.mz;
+    }
     if constexpr (Record) {
       recorded[3 * w] = fn;
       recorded[3 * w + 1] = std::sqrt(ftx * ftx + fty * fty + ftz * ftz);
-      recorded[3 * w + 2] = delta;
+      recorded[3 * w + 2] = c.delta;
     }
   });
   k[kFrc] = fx;

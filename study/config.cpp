@@ -161,6 +161,16 @@ const std::vector<KeyDef>& schema() {
                        "particle-cylinder wall sliding friction", [](RunSpec& r) -> double& { return r.sim.material.muCylinder; }));
     k.push_back(number("material.friction_faceplate", 0, false, 10, false, B, "material.muFaceplate",
                        "particle-faceplate sliding friction", [](RunSpec& r) -> double& { return r.sim.material.muFaceplate; }));
+    k.push_back(number("material.rolling_friction_particle", 0, false, 10, false, B, "material.rollingParticle",
+                       "particle-particle rolling friction mu_r (with contact.rolling.model): the rolling "
+                       "torque is at most mu_r R* |F_n|",
+                       [](RunSpec& r) -> double& { return r.sim.material.rollingParticle; }));
+    k.push_back(number("material.rolling_friction_cylinder", 0, false, 10, false, B, "material.rollingCylinder",
+                       "particle-cylinder rolling friction mu_r (with contact.rolling.model)",
+                       [](RunSpec& r) -> double& { return r.sim.material.rollingCylinder; }));
+    k.push_back(number("material.rolling_friction_faceplate", 0, false, 10, false, B, "material.rollingFaceplate",
+                       "particle-faceplate rolling friction mu_r (with contact.rolling.model)",
+                       [](RunSpec& r) -> double& { return r.sim.material.rollingFaceplate; }));
     k.push_back(number("contact.kn_Npm", 0, true, 1e12, false, B, "contact.kn_Npm",
                        "normal stiffness (kt follows as kt_over_kn * kn unless kt_Npm is given)",
                        [](RunSpec& r) -> double& { return r.sim.contact.kn_Npm; }));
@@ -178,6 +188,21 @@ const std::vector<KeyDef>& schema() {
                {}, {}};
       d.set = [](RunSpec& r, const Value& v) { r.sim.contact.model = v.text; };
       d.get = [](const RunSpec& r) { return r.sim.contact.model; };
+      k.push_back(d);
+    }
+    {
+      // The rolling models of the registered laws (engine/with_rolling.h); none is the paper's.
+      std::vector<std::string> rolling;
+      for (const auto& model : contactLawNames())
+        for (const auto& name : rollingModelNames(model))
+          if (std::find(rolling.begin(), rolling.end(), name) == rolling.end()) rolling.push_back(name);
+      KeyDef d{"contact.rolling.model", Type::Text, 0, 0, false, false, rolling, B, "contact.rolling.model", "none",
+               "rolling resistance: none (the paper's), epsd2 (elastic-plastic rolling spring, k_r = k_t R*^2, "
+               "torque capped at mu_r R* |F_n|) or cdt (constant torque mu_r R* |F_n| against the rolling); "
+               "mu_r from material.rolling_friction_*",
+               {}, {}};
+      d.set = [](RunSpec& r, const Value& v) { r.sim.contact.rolling.model = v.text; };
+      d.get = [](const RunSpec& r) { return r.sim.contact.rolling.model; };
       k.push_back(d);
     }
     k.push_back(number("contact.youngs_modulus_Pa", 0, true, 1e13, false, B, "contact.youngsModulus_Pa",
@@ -755,6 +780,10 @@ std::string body(const RunSpec& r, Part part) {
     // The linear law's runs, ids and files stay as they were before the contact model was a key.
     if (r.sim.contact.model == "linear" &&
         (d.key == "contact.model" || d.key == "contact.youngs_modulus_Pa" || d.key == "contact.poisson_ratio"))
+      continue;
+    // Without rolling resistance (the paper's) its keys stay out, and so every id stays.
+    if (r.sim.contact.rolling.model == "none" &&
+        (d.key == "contact.rolling.model" || d.key.starts_with("material.rolling_friction_")))
       continue;
     std::vector<std::string> parts;
     std::stringstream ss(d.key);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -12,45 +13,13 @@
 #include "engine/simulation.h"
 #include "engine/simulation_access.h"
 #include "tests/engine/engine_test_util.h"
+#include "tests/engine/toy_spring_law.h"
 
 namespace drumseg {
-namespace {
 
-// F_n = k delta with k = contact.kn_Npm; no tangential force.
-struct ToySpringLaw {
-  static constexpr const char* kName = "toy_spring";
-  struct Coefficients {
-    double k;
-  };
-  static Coefficients coefficients(const SimParams& p) { return {p.contact.kn_Npm}; }
-  static CollisionPeriods periods(const SimParams& p) {
-    return periodsByPairType(p, [&](const PairType& t, double& tn, double& tt) {
-      tn = tt = std::numbers::pi * std::sqrt(t.mEff_kg / p.contact.kn_Npm);
-    });
-  }
-  static void validate(const SimParams& p) {
-    if (p.integration.dt_s > 0.1 * periods(p).smallest_s())
-      throw ParameterError("integration.dt_s", "above a tenth of the toy spring's half period");
-  }
-  static std::vector<double> fingerprint(const SimParams& p) { return {p.contact.kn_Npm}; }
-  static double pairTerm(const Coefficients&, double, double) { return 0.0; }
-  static void spring(const Coefficients& c, const ContactPoint& p, ContactForce& f) {
-    f.normal = c.k * p.delta;
-    f.tx = f.ty = f.tz = 0.0;
-  }
-  static void pair(const Coefficients& c, double, double, double, const ContactPoint& p, Spring&, ContactForce& f) {
-    spring(c, p, f);
-  }
-  static void wall(const Coefficients& c, double, double, const ContactPoint& p, Spring&, ContactForce& f) {
-    spring(c, p, f);
-  }
-  static double pairEnergy(const Coefficients& c, double, double, double, double, double delta, const Spring&) {
-    return 0.5 * c.k * delta * delta;
-  }
-  static double wallEnergy(const Coefficients& c, double, double, double delta, const Spring&) {
-    return 0.5 * c.k * delta * delta;
-  }
-};
+using testing::ToySpringLaw;
+
+namespace {
 
 DRUMSEG_REGISTER_CONTACT_LAW(ToySpringLaw);
 
