@@ -14,6 +14,7 @@
 #include "study/imaging/photo_command.h"
 #include "study/imaging/povray_command.h"
 #include "study/plan.h"
+#include "study/repose_command.h"
 #include "study/runner.h"
 #include "study/slurm.h"
 #include "study/stop_signal.h"
@@ -148,6 +149,8 @@ const Command kCommands[] = {
      "PNG sequence of a run's front view (and an MP4 when ffmpeg is installed)", animateCommand},
     {"bench", "bench [--steps N] [--warmup N] [--piece N] [--rounds N] [--cache FILE] [--threads 1,2]",
      "engine speed on the standard drum: particle-steps/s on 1 thread and all cores", benchCommand},
+    {"repose", "repose DUMP... --drum-radius-m R",
+     "dynamic angle of repose of LAMMPS dumps by the analysis' ruler (the LAMMPS cross-check)", reposeCommand},
     {"keys", "keys", "every study-file key with its type, range and default", cmdKeys},
 };
 

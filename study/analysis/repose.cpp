@@ -81,6 +81,12 @@ LineFit fitLine(const std::vector<double>& u, const std::vector<double>& w) {
 
 }  // namespace
 
+ReposeParams reposeParamsForDrum(double drumRadius_m) {
+  ReposeParams p;
+  p.binWidth_m = std::clamp(drumRadius_m / 25.0, 1e-3, 4e-3);
+  return p;
+}
+
 ReposeResult reposeAngle(std::span<const Eigen::Vector2d> xy, std::span<const double> diameter_m,
                          double drumRadius_m, const ReposeParams& params) {
   constexpr const char* where = "reposeAngle";

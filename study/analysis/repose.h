@@ -41,6 +41,9 @@ struct ReposeResult {
   int binsUsed = 0;          // columns in the final fit (< 3: no fit, angle NaN)
 };
 
+// The parameters the analysis uses in a drum of radius R: columns R/25 wide, 1 to 4 mm.
+ReposeParams reposeParamsForDrum(double drumRadius_m);
+
 // xy: bead centres on the cross-section; diameter_m: bead diameters. Throws std::invalid_argument
 // for mismatched sizes or parameters out of range.
 ReposeResult reposeAngle(std::span<const Eigen::Vector2d> xy, std::span<const double> diameter_m,

@@ -76,7 +76,7 @@ AnalysisContext::AnalysisContext(const fs::path& runH5In, const AnalysisSettings
     for (double rev : revolutions) drumAngle_rad.push_back(2.0 * M_PI * rev);
   }
 
-  repose.binWidth_m = std::clamp(radius_m / 25.0, 1e-3, 4e-3);
+  repose = an::reposeParamsForDrum(radius_m);
   fieldCellSize_m =
       settings.fieldCellSize_m > 0 ? settings.fieldCellSize_m : std::max(radius_m / 20.0, 0.004);
   if (std::isfinite(m.gravity_mps2) && m.gravity_mps2 > 0) gravity_mps2 = m.gravity_mps2;

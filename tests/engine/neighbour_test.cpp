@@ -1,8 +1,11 @@
 // Cell-list neighbours against brute force; tangential springs carried across rebuilds.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <random>
 
+#include "engine/neighbour_list.h"
+#include "engine/particle_store.h"
 #include "engine/simulation.h"
 #include "engine/simulation_access.h"
 #include "tests/engine/engine_test_util.h"
@@ -57,6 +60,32 @@ TEST(NeighbourList, SpringSurvivesRebuildsAndAddedParticles) {
   sim.addParticle({-0.02, 0, 0}, r, Species::Big);  // drops the list, keeps the springs by id
   SimulationAccess::neighbourPairs(sim);
   EXPECT_EQ(sim.potentialEnergy_J(), before);
+}
+
+// A history of mixed layout (3 values that flip when i and j swap, a tangential spring, and 3
+// that keep their sign, a rolling spring) carried across a rebuild in which the pair's order
+// turns: particle 0 sits in the x slab below particle 1, then they trade places.
+TEST(NeighbourList, HistoryCarriedAcrossARebuildTakesEachValuesSwapSign) {
+  SimParams p = testParams();
+  ParticleStore store;
+  NeighbourList list;
+  const std::array<double, 6> signs = {-1, -1, -1, 1, 1, 1};
+  list.setHistory(signs);
+  store.historyWidth = list.width;
+  const double r = 1e-3, cellX = 2.0 * p.drum.radius_m / static_cast<int>(2.0 * p.drum.radius_m / (2 * r + p.integration.skin_m));
+  const double boundary = -p.drum.radius_m + 20 * cellX;
+  store.add({boundary - 0.7e-3, 0, 0}, r, Species::Big, {0, 0, 0}, p.material.density_kgpm3);
+  store.add({boundary + 0.7e-3, 0, 0}, r, Species::Big, {0, 0, 0}, p.material.density_kgpm3);
+  list.rebuild(store, p, 1);
+  ASSERT_EQ(list.nbr.size(), 1u);
+  ASSERT_EQ(store.idOf[0], 0);  // id 0 is i
+  for (int d = 0; d < 6; ++d) list.hist[d] = d + 1.0;
+  std::swap(store.record(0)[0], store.record(1)[0]);
+  list.rebuild(store, p, 1);
+  ASSERT_EQ(list.nbr.size(), 1u);
+  ASSERT_EQ(store.idOf[0], 1);  // now id 1 is i
+  const std::vector<double> carried(list.hist.begin(), list.hist.end());
+  EXPECT_EQ(carried, (std::vector<double>{-1, -2, -3, 4, 5, 6}));
 }
 
 }  // namespace
