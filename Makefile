@@ -9,6 +9,8 @@
 #   make photo-validation [PHOTO_INPUTS=...]   the image method on POV-Ray photos of two settled
 #                        paper-drum beds (docs/photo_validation.md; ~15 min on 2 cores)
 #   make bench           engine speed (particle-steps/s), beside LAMMPS on the same drum
+#   make rolling-check   epsd2 rolling resistance against LAMMPS's rolling sds: the dynamic
+#                        angle of one small drum in both codes (~25 min on 2 cores)
 #   make fuzz            libFuzzer targets (clang, build-fuzz/), FUZZ_SECONDS each (default 60)
 #   make clean           remove build/ (out/ is kept; `make distclean` removes it too)
 # The runs of a study go one per core (make -jN: N at a time).
@@ -22,7 +24,7 @@ NPROC  := $(shell nproc 2>/dev/null || echo 2)
 # Runs are single-threaded: without -j the study runs one per core anyway (make -jN overrides).
 STUDY_JOBS = $(if $(findstring -j,$(MAKEFLAGS)),,-j$(NPROC))
 
-.PHONY: all deps configure build test study submit paper validation photo-validation bed bench fuzz status clean distclean
+.PHONY: all deps configure build test study submit paper validation photo-validation bed bench rolling-check fuzz status clean distclean
 
 all: study
 
@@ -93,6 +95,10 @@ endif
 bench: build
 	@.setup/deps.sh bench
 	.bench/run.sh $(DRUMSEG)
+
+rolling-check: build
+	@.setup/deps.sh bench
+	.bench/lammps/rolling_check.sh $(DRUMSEG)
 
 # Each fuzz target for FUZZ_SECONDS from its seed and regression corpora; a finding fails and
 # its input is written to out/fuzz/<target>/ (tests/fuzz/README.md).
