@@ -19,86 +19,73 @@
 
 namespace drumseg {
 
-// v_n = v_r . n and v_t = v_r - v_n n into p.
-[[gnu::always_inline]] inline void splitRelativeVelocity(ContactPoint& p, double vrx, double vry, double vrz) {
-  p.vn = vrx * p.nx + vry * p.ny + vrz * p.nz;
-  p.vtx = vrx - p.vn * p.nx;
-  p.vty = vry - p.vn * p.ny;
-  p.vtz = vrz - p.vn * p.nz;
+// A contact point from the overlap, the normal and the relative surface velocity v_r:
+// v_n = v_r . n, v_t = v_r - v_n n. Every value is computed in a local and the struct is built
+// once at the end: stores into the struct and loads back from it inside the vectorised loop keep
+// GCC from vectorising it (the loop's locals become per-lane arrays).
+// The relative rotation, R* and the rolling friction are those of a law with a couple (zero
+// for the others).
+[[gnu::always_inline]] inline ContactPoint contactPoint(double delta, double nx, double ny, double nz, double vrx,
+                                                        double vry, double vrz, double mu, double dt, double wx,
+                                                        double wy, double wz, double rStar, double muRoll) {
+  const double vn = vrx * nx + vry * ny + vrz * nz;
+  const double vtx = vrx - vn * nx, vty = vry - vn * ny, vtz = vrz - vn * nz;
+  return ContactPoint{delta, nx, ny, nz, vn, vtx, vty, vtz, mu, dt, wx, wy, wz, rStar, muRoll};
 }
 
-// A pair contact of the records ki, kj (ParticleStore layout), touching.
+// A pair contact.
 struct PairContact {
   ContactPoint point;
   double ri, rj;  // radii (m)
   double li, lj;  // levers from each centre to the contact point (m)
 };
 
+// Records K (ParticleStore layout), particles i and j, touching. Indexed as K[kStride * i + d],
+// the form in which GCC vectorises the loads as gathers.
 template <bool Couple>
-[[gnu::always_inline]] inline PairContact pairContact(const double* ki, const double* kj, double mu, double muRoll,
-                                                      double dt) {
-  PairContact c;
-  ContactPoint& p = c.point;
-  const double dx = ki[0] - kj[0], dy = ki[1] - kj[1], dz = ki[2] - kj[2];
-  c.ri = ki[3];
-  c.rj = kj[3];
-  const double rsum = c.ri + c.rj;
+[[gnu::always_inline]] inline PairContact pairContact(const double* __restrict K, std::int32_t i, std::int32_t j,
+                                                      double mu, double muRoll, double dt) {
+  const std::int32_t a = kStride * i, b = kStride * j;
+  const double dx = K[a] - K[b], dy = K[a + 1] - K[b + 1], dz = K[a + 2] - K[b + 2];
+  const double ri = K[a + 3], rj = K[b + 3];
+  const double rsum = ri + rj;
   const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
   const double invD = 1.0 / d;
-  p.nx = dx * invD;  // from j to i
-  p.ny = dy * invD;
-  p.nz = dz * invD;
-  p.delta = rsum - d;
-  c.li = c.ri - 0.5 * p.delta;
-  c.lj = c.rj - 0.5 * p.delta;
-  const double sx = c.li * ki[kOmg] + c.lj * kj[kOmg];
-  const double sy = c.li * ki[kOmg + 1] + c.lj * kj[kOmg + 1];
-  const double sz = c.li * ki[kOmg + 2] + c.lj * kj[kOmg + 2];
-  const double vrx = ki[kVel] - kj[kVel] - (sy * p.nz - sz * p.ny);
-  const double vry = ki[kVel + 1] - kj[kVel + 1] - (sz * p.nx - sx * p.nz);
-  const double vrz = ki[kVel + 2] - kj[kVel + 2] - (sx * p.ny - sy * p.nx);
-  splitRelativeVelocity(p, vrx, vry, vrz);
-  p.mu = mu;
-  p.dt = dt;
+  const double nx = dx * invD, ny = dy * invD, nz = dz * invD;  // from j to i
+  const double delta = rsum - d;
+  const double li = ri - 0.5 * delta, lj = rj - 0.5 * delta;
+  const double sx = li * K[a + kOmg] + lj * K[b + kOmg];
+  const double sy = li * K[a + kOmg + 1] + lj * K[b + kOmg + 1];
+  const double sz = li * K[a + kOmg + 2] + lj * K[b + kOmg + 2];
+  const double vrx = K[a + kVel] - K[b + kVel] - (sy * nz - sz * ny);
+  const double vry = K[a + kVel + 1] - K[b + kVel + 1] - (sz * nx - sx * nz);
+  const double vrz = K[a + kVel + 2] - K[b + kVel + 2] - (sx * ny - sy * nx);
   if constexpr (Couple) {
-    p.wx = ki[kOmg] - kj[kOmg];
-    p.wy = ki[kOmg + 1] - kj[kOmg + 1];
-    p.wz = ki[kOmg + 2] - kj[kOmg + 2];
-    p.rStar = c.ri * c.rj / rsum;
-    p.muRoll = muRoll;
+    const double wx = K[a + kOmg] - K[b + kOmg], wy = K[a + kOmg + 1] - K[b + kOmg + 1];
+    const double wz = K[a + kOmg + 2] - K[b + kOmg + 2];
+    return {contactPoint(delta, nx, ny, nz, vrx, vry, vrz, mu, dt, wx, wy, wz, ri * rj / rsum, muRoll), ri, rj, li, lj};
   }
-  return c;
+  return {contactPoint(delta, nx, ny, nz, vrx, vry, vrz, mu, dt, 0.0, 0.0, 0.0, 0.0, 0.0), ri, rj, li, lj};
 }
 
-// A wall contact of record k (radius r = k[3]) with the wall's overlap and normal w.
+// A wall contact of record k (radius r = k[3]) with the wall's overlap and normal w; the lever
+// from the centre to the contact point into `lever`.
 template <bool Couple>
 [[gnu::always_inline]] inline ContactPoint wallContact(const double* k, const WallContact& w, double omega, double mu,
                                                        double muRoll, double dt, double& lever) {
-  ContactPoint p;
   const double x = k[0], y = k[1], r = k[3];
-  p.delta = w.delta;
-  p.nx = w.nx;
-  p.ny = w.ny;
-  p.nz = w.nz;
+  const double nx = w.nx, ny = w.ny, nz = w.nz;
   const double l = r - 0.5 * w.delta;
   lever = l;
-  const double cx = x - l * w.nx, cy = y - l * w.ny;
+  const double cx = x - l * nx, cy = y - l * ny;
   const double vwx = -omega * cy, vwy = omega * cx;  // Omega x c
   const double wx = k[kOmg], wy = k[kOmg + 1], wz = k[kOmg + 2];
-  const double vrx = k[kVel] - l * (wy * w.nz - wz * w.ny) - vwx;
-  const double vry = k[kVel + 1] - l * (wz * w.nx - wx * w.nz) - vwy;
-  const double vrz = k[kVel + 2] - l * (wx * w.ny - wy * w.nx);
-  splitRelativeVelocity(p, vrx, vry, vrz);
-  p.mu = mu;
-  p.dt = dt;
-  if constexpr (Couple) {
-    p.wx = wx;
-    p.wy = wy;
-    p.wz = wz - omega;
-    p.rStar = r;  // a flat wall (the cylinder's curvature neglected: R/r >= 50 here)
-    p.muRoll = muRoll;
-  }
-  return p;
+  const double vrx = k[kVel] - l * (wy * nz - wz * ny) - vwx;
+  const double vry = k[kVel + 1] - l * (wz * nx - wx * nz) - vwy;
+  const double vrz = k[kVel + 2] - l * (wx * ny - wy * nx);
+  // A flat wall (the cylinder's curvature neglected: R/r >= 50 here): R* = r.
+  if constexpr (Couple) return contactPoint(w.delta, nx, ny, nz, vrx, vry, vrz, mu, dt, wx, wy, wz - omega, r, muRoll);
+  return contactPoint(w.delta, nx, ny, nz, vrx, vry, vrz, mu, dt, 0.0, 0.0, 0.0, 0.0, 0.0);
 }
 
 }  // namespace drumseg

@@ -6,9 +6,9 @@
 // virtual call per contact. A law `L` provides (the concept ContactLaw below checks it):
 //   L::kName                       its registry name (`contact.model`, and `+rolling` for a
 //                                  law with a rolling sub-model, with_rolling.h);
-//   L::kHistoryWidth, L::kHistorySwap
-//                                  how many doubles of history a contact keeps (tangential
-//                                  spring, rolling spring, ...) and the factor each is
+//   L::History, L::kHistoryWidth, L::kHistorySwap
+//                                  a contact's history (a struct: tangential spring, rolling
+//                                  spring, ...), how many doubles it is, and the factor each is
 //                                  multiplied by when i and j swap (-1 for a vector that flips
 //                                  with the normal, +1 for one that does not); the neighbour
 //                                  list, the wall slots, the pair buffers and the checkpoint
@@ -26,7 +26,7 @@
 //   L::pair(c, term, ri, rj, p, h, f), L::wall(c, m, r, p, h, f)
 //                                  the force of one contact: normal magnitude, tangential
 //                                  vector (and with kCouple the couple on the particle) into f,
-//                                  its kHistoryWidth history values h updated;
+//                                  its history h updated;
 //   L::pairEnergy(...), L::wallEnergy(...)
 //                                  the elastic energy stored in one contact.
 // pair() runs inside the vectorised loop: no branch (selects), no call that is not inlined.
@@ -65,12 +65,44 @@ struct Spring {
   double x, y, z;  // tangential spring (m), lab frame
 };
 
-// A 3-vector of a law's history array (the tangential spring at 0, a rolling spring after it).
-inline Spring springAt(const double* h) { return {h[0], h[1], h[2]}; }
-inline void storeSpring(const Spring& s, double* h) {
-  h[0] = s.x;
-  h[1] = s.y;
-  h[2] = s.z;
+// No history (a law or sub-model that keeps none).
+struct NoHistory {};
+
+// A law's history is a struct with named fields (`L::History`: a Spring, NoHistory, or a
+// composition, with_rolling.h), never an array, and it is built by initialisation, never
+// assigned member by member through a reference: the kernels' loop is vectorised only while its
+// per-contact locals are plain values. HistoryLayout<T> moves one between the list's arrays
+// (value d of a contact at h[at + d * stride], indexed from the array's base: GCC vectorises
+// those loads as gathers, not loads through a pointer to the contact) and the struct; a new
+// history type adds its own.
+template <class T>
+struct HistoryLayout;
+
+template <>
+struct HistoryLayout<Spring> {
+  static Spring load(const double* h, std::size_t at, std::size_t stride) {
+    return {h[at], h[at + stride], h[at + 2 * stride]};
+  }
+  static void store(const Spring& s, double* h, std::size_t at, std::size_t stride) {
+    h[at] = s.x;
+    h[at + stride] = s.y;
+    h[at + 2 * stride] = s.z;
+  }
+};
+
+template <>
+struct HistoryLayout<NoHistory> {
+  static NoHistory load(const double*, std::size_t, std::size_t) { return {}; }
+  static void store(const NoHistory&, double*, std::size_t, std::size_t) {}
+};
+
+template <class T>
+inline T loadHistory(const double* h, std::size_t at, std::size_t stride = 1) {
+  return HistoryLayout<T>::load(h, at, stride);
+}
+template <class T>
+inline void storeHistory(const T& history, double* h, std::size_t at, std::size_t stride = 1) {
+  HistoryLayout<T>::store(history, h, at, stride);
 }
 
 struct ContactForce {
@@ -83,14 +115,9 @@ struct ContactForce {
 // The history of a tangential spring alone: 3 values that flip when i and j swap.
 inline constexpr std::array<double, 3> kTangentialSwap = {-1.0, -1.0, -1.0};
 
-// A law's history in the kernels (at least one element, so that a law without history
-// compiles too).
-template <class L>
-using HistoryArray = std::array<double, (L::kHistoryWidth > 0 ? L::kHistoryWidth : 1)>;
-
 template <class L>
 concept ContactLaw = requires(const SimParams& p, const typename L::Coefficients& c, const ContactPoint& pt,
-                              double* h, ContactForce& f, double x) {
+                              typename L::History& h, ContactForce& f, double x, double* store) {
   { L::kName } -> std::convertible_to<std::string_view>;
   { L::kHistoryWidth } -> std::convertible_to<int>;
   { L::kHistorySwap } -> std::convertible_to<std::array<double, L::kHistoryWidth>>;
@@ -102,8 +129,10 @@ concept ContactLaw = requires(const SimParams& p, const typename L::Coefficients
   { L::pairTerm(c, x, x) } -> std::same_as<double>;
   L::pair(c, x, x, x, pt, h, f);
   L::wall(c, x, x, pt, h, f);
-  { L::pairEnergy(c, x, x, x, x, x, static_cast<const double*>(h)) } -> std::same_as<double>;
-  { L::wallEnergy(c, x, x, x, static_cast<const double*>(h)) } -> std::same_as<double>;
+  { L::pairEnergy(c, x, x, x, x, x, h) } -> std::same_as<double>;
+  { L::wallEnergy(c, x, x, x, h) } -> std::same_as<double>;
+  { loadHistory<typename L::History>(store, 0) } -> std::same_as<typename L::History>;
+  storeHistory(h, store, 0);
 };
 
 namespace contact {

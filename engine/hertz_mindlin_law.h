@@ -67,6 +67,7 @@ inline double mindlinEffectiveShearModulus(double youngs_Pa, double poisson) {
 struct HertzMindlinLaw {
   static constexpr const char* kName = "hertz_mindlin";
   // History: the tangential spring; no couple.
+  using History = Spring;
   static constexpr int kHistoryWidth = 3;
   static constexpr std::array<double, 3> kHistorySwap = kTangentialSwap;
   static constexpr bool kCouple = false;
@@ -103,25 +104,21 @@ struct HertzMindlinLaw {
     const double etaN = c.damping * std::sqrt(sn * mEff), etaT = c.damping * std::sqrt(st * mEff);
     contact::springDashpotSlider<Branchless>(kn, st, etaN, etaT, p, h, f);
   }
-  static void pair(const Coefficients& c, double mEff, double ri, double rj, const ContactPoint& p, double* h,
+  static void pair(const Coefficients& c, double mEff, double ri, double rj, const ContactPoint& p, Spring& s,
                    ContactForce& f) {
-    Spring s = springAt(h);
     force<true>(c, mEff, ri * rj / (ri + rj), p, s, f);
-    storeSpring(s, h);
   }
-  static void wall(const Coefficients& c, double m, double r, const ContactPoint& p, double* h, ContactForce& f) {
-    Spring s = springAt(h);
+  static void wall(const Coefficients& c, double m, double r, const ContactPoint& p, Spring& s, ContactForce& f) {
     force<false>(c, m, r, p, s, f);
-    storeSpring(s, h);
   }
 
   // 8/15 E* sqrt(R*) delta^(5/2) (the work of F_n) + 1/2 S_t |h|^2.
   static double pairEnergy(const Coefficients& c, double, double, double ri, double rj, double delta,
-                           const double* h) {
-    return energy(c, ri * rj / (ri + rj), delta, springAt(h));
+                           const Spring& h) {
+    return energy(c, ri * rj / (ri + rj), delta, h);
   }
-  static double wallEnergy(const Coefficients& c, double, double r, double delta, const double* h) {
-    return energy(c, r, delta, springAt(h));
+  static double wallEnergy(const Coefficients& c, double, double r, double delta, const Spring& h) {
+    return energy(c, r, delta, h);
   }
 
   // The tangential stiffness S_t of a contact (a rolling spring's, with_rolling.h), and the

@@ -77,7 +77,8 @@ class LawEngine final : public ContactModel {
       core.walls.forEach([&](int w, const auto& wall) {
         const double delta = wall.overlap(x, y, z, r);
         if (delta <= 0.0) return;
-        e += Law::wallEnergy(coef_, ps.mass[i], r, delta, &ps.wallXi[kWalls * W * i + W * w]);
+        const auto h = loadHistory<typename Law::History>(ps.wallXi.data(), kWalls * W * i + W * w);
+        e += Law::wallEnergy(coef_, ps.mass[i], r, delta, h);
       });
       if (!list.valid) continue;
       for (std::int32_t q = list.offset[i]; q < list.offset[i + 1]; ++q) {
@@ -86,7 +87,8 @@ class LawEngine final : public ContactModel {
         const double dx = x - kj[0], dy = y - kj[1], dz = z - kj[2];
         const double delta = r + kj[3] - std::sqrt(dx * dx + dy * dy + dz * dz);
         if (delta <= 0.0) continue;
-        e += Law::pairEnergy(coef_, ps.mass[i], ps.mass[j], r, kj[3], delta, &list.hist[W * q]);
+        const auto h = loadHistory<typename Law::History>(list.hist.data(), W * q);
+        e += Law::pairEnergy(coef_, ps.mass[i], ps.mass[j], r, kj[3], delta, h);
       }
     }
     return e;

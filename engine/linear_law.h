@@ -37,6 +37,7 @@ inline double stiffnessForPeriod(double mass_kg, double period_s, double restitu
 struct LinearLawParams {
   static constexpr const char* kName = "linear";
   // History: the tangential spring; no couple (no rolling resistance, paper eq. 7).
+  using History = Spring;
   static constexpr int kHistoryWidth = 3;
   static constexpr std::array<double, 3> kHistorySwap = kTangentialSwap;
   static constexpr bool kCouple = false;
@@ -102,25 +103,21 @@ struct LinearLaw : LinearLawParams {
     }
     contact::springDashpotSlider<Branchless>(kn, kt, etaN, etaT, p, h, f);
   }
-  static void pair(const Coefficients& c, double term, double, double, const ContactPoint& p, double* h,
+  static void pair(const Coefficients& c, double term, double, double, const ContactPoint& p, Spring& s,
                    ContactForce& f) {
-    Spring s = springAt(h);
     springDashpot<true>(c, term, p, s, f);
-    storeSpring(s, h);
   }
-  static void wall(const Coefficients& c, double m, double, const ContactPoint& p, double* h, ContactForce& f) {
-    Spring s = springAt(h);
+  static void wall(const Coefficients& c, double m, double, const ContactPoint& p, Spring& s, ContactForce& f) {
     springDashpot<false>(c, wallTerm(m), p, s, f);
-    storeSpring(s, h);
   }
 
   // 1/2 kn delta^2 + 1/2 kt |h|^2.
   static double pairEnergy(const Coefficients& c, double mi, double mj, double, double, double delta,
-                           const double* h) {
-    return energy(c, mi * mj / (mi + mj), delta, springAt(h));
+                           const Spring& h) {
+    return energy(c, mi * mj / (mi + mj), delta, h);
   }
-  static double wallEnergy(const Coefficients& c, double m, double, double delta, const double* h) {
-    return energy(c, m, delta, springAt(h));
+  static double wallEnergy(const Coefficients& c, double m, double, double delta, const Spring& h) {
+    return energy(c, m, delta, h);
   }
 
   // The tangential stiffness kt of a contact (a rolling spring's, with_rolling.h), and the

@@ -76,39 +76,41 @@ template <ContactLaw Law>
   const std::size_t stride = a.stride;
   const double dt = a.dt, mu = a.mu, muRoll = a.muRoll;
   const typename Law::Coefficients lc = coef;  // a local copy: its fields stay in registers
-#pragma omp simd
+  // ivdep, not omp simd: under omp simd GCC turns every per-contact struct whose address a law
+  // takes (the history, the force) into a per-lane array before inlining, and then vectorised
+  // the laws with a couple not at all; the slots of one chunk never alias (a contact a slot).
+#pragma GCC ivdep
   for (int c = 0; c < m; ++c) {
     const std::int32_t pi = slotI[c], pj = slotJ[c], k = slotK[c];
-    const PairContact q = pairContact<Law::kCouple>(K + kStride * pi, K + kStride * pj, mu, muRoll, dt);
-    const ContactPoint& p = q.point;
-    HistoryArray<Law> h;
-    for (int d = 0; d < W; ++d) h[d] = H[W * k + d];
+    const PairContact q = pairContact<Law::kCouple>(K, pi, pj, mu, muRoll, dt);
+    const double nx = q.point.nx, ny = q.point.ny, nz = q.point.nz, li = q.li, lj = q.lj;
+    typename Law::History h = loadHistory<typename Law::History>(H, W * k);
     ContactForce f;
-    Law::pair(lc, PM[k], q.ri, q.rj, p, h.data(), f);
+    Law::pair(lc, PM[k], q.ri, q.rj, q.point, h, f);
     const double fn = f.normal, ftx = f.tx, fty = f.ty, ftz = f.tz;
-    for (int d = 0; d < W; ++d) hA[d * stride + c] = h[d];
-    fxA[c] = fn * p.nx + ftx;
-    fyA[c] = fn * p.ny + fty;
-    fzA[c] = fn * p.nz + ftz;
+    storeHistory(h, hA, c, stride);
+    fxA[c] = fn * nx + ftx;
+    fyA[c] = fn * ny + fty;
+    fzA[c] = fn * nz + ftz;
     // eq. 7 for both: T_i = (-li n) x F_t, T_j = (lj n) x (-F_t) (pass 3 subtracts these);
     // the law's couple M acts on i and -M on j.
-    const double cx = p.ny * ftz - p.nz * fty, cy = p.nz * ftx - p.nx * ftz, cz = p.nx * fty - p.ny * ftx;
+    const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
     if constexpr (Law::kCouple) {
-      tixA[c] = q.li * cx - f.mx;
-      tiyA[c] = q.li * cy - f.my;
-      tizA[c] = q.li * cz - f.mz;
-      tjxA[c] = q.lj * cx + f.mx;
-      tjyA[c] = q.lj * cy + f.my;
-      tjzA[c] = q.lj * cz + f.mz;
+      tixA[c] = li * cx - f.mx;
+      tiyA[c] = li * cy - f.my;
+      tizA[c] = li * cz - f.mz;
+      tjxA[c] = lj * cx + f.mx;
+      tjyA[c] = lj * cy + f.my;
+      tjzA[c] = lj * cz + f.mz;
     } else {
-      tixA[c] = q.li * cx;
-      tiyA[c] = q.li * cy;
-      tizA[c] = q.li * cz;
-      tjxA[c] = q.lj * cx;
-      tjyA[c] = q.lj * cy;
-      tjzA[c] = q.lj * cz;
+      tixA[c] = li * cx;
+      tiyA[c] = li * cy;
+      tizA[c] = li * cz;
+      tjxA[c] = lj * cx;
+      tjyA[c] = lj * cy;
+      tjzA[c] = lj * cz;
     }
-    deltaA[c] = p.delta;
+    deltaA[c] = q.point.delta;
     minRA[c] = std::min(q.ri, q.rj);
   }
 }

@@ -48,32 +48,32 @@ inline void rollingCouple(const ContactPoint& p, double frx, double fry, double 
 
 struct Epsd2Rolling {
   static constexpr const char* kName = "epsd2";
+  using History = Spring;  // h_r (m)
   static constexpr int kHistoryWidth = 3;
   static constexpr std::array<double, 3> kHistorySwap = {1.0, 1.0, 1.0};
   static constexpr bool hasSpring = true;
 
   template <bool Branchless>
-  static void couple(const ContactPoint& p, ContactForce& f, double* h) {
+  static void couple(const ContactPoint& p, ContactForce& f, Spring& s) {
     const contact::RollingVelocity v = contact::rollingVelocity(p);
-    Spring s = springAt(h);
     double frx, fry, frz;
     contact::cappedSpring<Branchless>(s, p.nx, p.ny, p.nz, v.x, v.y, v.z, p.dt, f.kt, 0.0, p.muRoll * f.normal, frx,
                                       fry, frz);
-    storeSpring(s, h);
     contact::rollingCouple(p, frx, fry, frz, f);
   }
   // 1/2 k_t |h_r|^2 (= 1/2 k_r theta^2).
-  static double energy(double kt, const double* h) { return 0.5 * kt * (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]); }
+  static double energy(double kt, const Spring& h) { return 0.5 * kt * (h.x * h.x + h.y * h.y + h.z * h.z); }
 };
 
 struct CdtRolling {
   static constexpr const char* kName = "cdt";
+  using History = NoHistory;
   static constexpr int kHistoryWidth = 0;
   static constexpr std::array<double, 0> kHistorySwap = {};
   static constexpr bool hasSpring = false;
 
   template <bool>
-  static void couple(const ContactPoint& p, ContactForce& f, double*) {
+  static void couple(const ContactPoint& p, ContactForce& f, NoHistory&) {
     const contact::RollingVelocity v = contact::rollingVelocity(p);
     const double v2 = v.x * v.x + v.y * v.y + v.z * v.z;
     const bool rolling = v2 > 0.0;

@@ -51,12 +51,11 @@ template <ContactLaw Law, bool Update, bool Record>
     double l = 0;
     const ContactPoint p =
         wallContact<Law::kCouple>(k, c, omega, wall.mu, wall.muRoll, params.integration.dt_s, l);
-    HistoryArray<Law> h;
-    for (int d = 0; d < W; ++d) h[d] = xi[d];
+    typename Law::History h = loadHistory<typename Law::History>(histories, W * w);
     ContactForce f;
-    Law::wall(coef, m, r, p, h.data(), f);
+    Law::wall(coef, m, r, p, h, f);
     if constexpr (Update) {
-      for (int d = 0; d < W; ++d) xi[d] = h[d];
+      storeHistory(h, histories, W * w);
       mask |= bit;
     }
     const double fn = f.normal, ftx = f.tx, fty = f.ty, ftz = f.tz;

@@ -11,9 +11,9 @@
 // the k_t of a contact (the spring's energy; the kernels take it from ContactForce::kt), and
 // tangentialStiffness(params, pairType), the largest k_t of a pair type (the time-step rule).
 //
-// A rolling sub-model: kName, kHistoryWidth, kHistorySwap, hasSpring, couple<Branchless>(p, f, h)
-// (reads f.normal and f.kt, writes the couple f.mx, f.my, f.mz and its history h) and, with a
-// spring, energy(kt, h). Adding one: a type (rolling_resistance.h has two) and one line,
+// A rolling sub-model: kName, History (with a HistoryLayout, contact_law.h),
+// kHistoryWidth, kHistorySwap, hasSpring, couple<Branchless>(p, f, h) (reads f.normal and f.kt,
+// writes the couple f.mx, f.my, f.mz and its history h) and, with a spring, energy(kt, h). Adding one: a type (rolling_resistance.h has two) and one line,
 // DRUMSEG_REGISTER_ROLLING(Base, Rolling), per base law it goes with (tests/engine/
 // toy_rolling_test.cpp does exactly that); the built-in pairs are listed in rolling_laws.cpp.
 #pragma once
@@ -61,6 +61,23 @@ double rollingSpringPeriod(const SimParams& p, KtOf ktOf) {
 
 }  // namespace contact
 
+// The composed history: the base's, then the rolling model's (value Base::kHistoryWidth on).
+template <class BaseHistory, class RollingHistory, int BaseWidth>
+struct ComposedHistory {
+  BaseHistory base;
+  RollingHistory rolling;
+};
+template <class B, class R, int W>
+struct HistoryLayout<ComposedHistory<B, R, W>> {
+  static ComposedHistory<B, R, W> load(const double* v, std::size_t at, std::size_t stride) {
+    return {HistoryLayout<B>::load(v, at, stride), HistoryLayout<R>::load(v, at + W * stride, stride)};
+  }
+  static void store(const ComposedHistory<B, R, W>& h, double* v, std::size_t at, std::size_t stride) {
+    HistoryLayout<B>::store(h.base, v, at, stride);
+    HistoryLayout<R>::store(h.rolling, v, at + W * stride, stride);
+  }
+};
+
 template <ContactLaw Base, class Rolling>
 struct WithRolling {
   // "base+rolling", made at compile time: a law may be registered during static initialisation.
@@ -79,6 +96,7 @@ struct WithRolling {
   static constexpr std::array<double, kHistoryWidth> kHistorySwap =
       contact::joined(Base::kHistorySwap, Rolling::kHistorySwap);
   static constexpr bool kCouple = true;
+  using History = ComposedHistory<typename Base::History, typename Rolling::History, kBaseWidth>;
   using Coefficients = typename Base::Coefficients;
 
   static Coefficients coefficients(const SimParams& p) { return Base::coefficients(p); }
@@ -114,26 +132,33 @@ struct WithRolling {
     return f;
   }
 
-  static void pair(const Coefficients& c, double term, double ri, double rj, const ContactPoint& p, double* h,
+  static void pair(const Coefficients& c, double term, double ri, double rj, const ContactPoint& p, History& h,
                    ContactForce& f) {
-    Base::pair(c, term, ri, rj, p, h, f);
-    Rolling::template couple<true>(p, f, h + kBaseWidth);
+    // Through locals, not the members: see HistoryLayout (contact_law.h).
+    typename Base::History base = h.base;
+    typename Rolling::History rolling = h.rolling;
+    Base::pair(c, term, ri, rj, p, base, f);
+    Rolling::template couple<true>(p, f, rolling);
+    h = History{base, rolling};
   }
-  static void wall(const Coefficients& c, double m, double r, const ContactPoint& p, double* h, ContactForce& f) {
-    Base::wall(c, m, r, p, h, f);
-    Rolling::template couple<false>(p, f, h + kBaseWidth);
+  static void wall(const Coefficients& c, double m, double r, const ContactPoint& p, History& h, ContactForce& f) {
+    typename Base::History base = h.base;
+    typename Rolling::History rolling = h.rolling;
+    Base::wall(c, m, r, p, base, f);
+    Rolling::template couple<false>(p, f, rolling);
+    h = History{base, rolling};
   }
 
   static double pairEnergy(const Coefficients& c, double mi, double mj, double ri, double rj, double delta,
-                           const double* h) {
-    double e = Base::pairEnergy(c, mi, mj, ri, rj, delta, h);
+                           const History& h) {
+    double e = Base::pairEnergy(c, mi, mj, ri, rj, delta, h.base);
     if constexpr (Rolling::hasSpring)
-      e += Rolling::energy(Base::pairTangentialStiffness(c, mi, mj, ri, rj, delta), h + kBaseWidth);
+      e += Rolling::energy(Base::pairTangentialStiffness(c, mi, mj, ri, rj, delta), h.rolling);
     return e;
   }
-  static double wallEnergy(const Coefficients& c, double m, double r, double delta, const double* h) {
-    double e = Base::wallEnergy(c, m, r, delta, h);
-    if constexpr (Rolling::hasSpring) e += Rolling::energy(Base::wallTangentialStiffness(c, m, r, delta), h + kBaseWidth);
+  static double wallEnergy(const Coefficients& c, double m, double r, double delta, const History& h) {
+    double e = Base::wallEnergy(c, m, r, delta, h.base);
+    if constexpr (Rolling::hasSpring) e += Rolling::energy(Base::wallTangentialStiffness(c, m, r, delta), h.rolling);
     return e;
   }
 };

@@ -117,7 +117,7 @@ void checkCoupleBound() {
     pt.wx = 50 * u(rng), pt.wy = 50 * u(rng), pt.wz = 50 * u(rng);
     pt.rStar = 0.5e-3 * (1.2 + u(rng));
     pt.muRoll = p.material.rollingParticle;
-    double h[Law::kHistoryWidth] = {};
+    typename Law::History h{};
     for (int step = 0; step < 20; ++step) {  // the spring loads over the steps
       ContactForce f{};
       Law::pair(c, std::sqrt(1e-6), 0.5e-3, 0.5e-3, pt, h, f);

@@ -22,11 +22,12 @@ using testing::ToySpringLaw;
 struct ToyViscousRolling {
   static constexpr const char* kName = "toy_viscous";
   static constexpr double kReferenceSpeed_mps = 1.0;
+  using History = NoHistory;
   static constexpr int kHistoryWidth = 0;
   static constexpr std::array<double, 0> kHistorySwap = {};
   static constexpr bool hasSpring = false;
   template <bool>
-  static void couple(const ContactPoint& p, ContactForce& f, double*) {
+  static void couple(const ContactPoint& p, ContactForce& f, NoHistory&) {
     const contact::RollingVelocity v = contact::rollingVelocity(p);
     const double c = -p.muRoll * f.normal / kReferenceSpeed_mps;
     contact::rollingCouple(p, c * v.x, c * v.y, c * v.z, f);

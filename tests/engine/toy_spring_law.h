@@ -16,7 +16,8 @@ namespace drumseg::testing {
 // F_n = k delta with k = contact.kn_Npm; no tangential force.
 struct ToySpringLaw {
   static constexpr const char* kName = "toy_spring";
-  static constexpr int kHistoryWidth = 0;  // no history
+  using History = NoHistory;
+  static constexpr int kHistoryWidth = 0;
   static constexpr std::array<double, 0> kHistorySwap = {};
   static constexpr bool kCouple = false;
   struct Coefficients {
@@ -38,16 +39,16 @@ struct ToySpringLaw {
     f.normal = c.k * p.delta;
     f.tx = f.ty = f.tz = 0.0;
   }
-  static void pair(const Coefficients& c, double, double, double, const ContactPoint& p, double*, ContactForce& f) {
+  static void pair(const Coefficients& c, double, double, double, const ContactPoint& p, NoHistory&, ContactForce& f) {
     spring(c, p, f);
   }
-  static void wall(const Coefficients& c, double, double, const ContactPoint& p, double*, ContactForce& f) {
+  static void wall(const Coefficients& c, double, double, const ContactPoint& p, NoHistory&, ContactForce& f) {
     spring(c, p, f);
   }
-  static double pairEnergy(const Coefficients& c, double, double, double, double, double delta, const double*) {
+  static double pairEnergy(const Coefficients& c, double, double, double, double, double delta, const NoHistory&) {
     return 0.5 * c.k * delta * delta;
   }
-  static double wallEnergy(const Coefficients& c, double, double, double delta, const double*) {
+  static double wallEnergy(const Coefficients& c, double, double, double delta, const NoHistory&) {
     return 0.5 * c.k * delta * delta;
   }
 };
