@@ -1,5 +1,7 @@
 #include "study/analysis/cases.h"
 
+#include "study/analysis/csv.h"
+
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -111,8 +113,8 @@ void writeCasesCsv(std::ostream& out, std::span<const CaseSummary> cases) {
   for (const CaseSummary& c : cases)
     for (std::size_t i = 0; i < q.size(); ++i) {
       const Interval& v = c.intervals[i];
-      out << csvField(c.caseLabel) << ',' << num(c.rpm) << ',' << num(c.volumeRatio) << ','
-          << num(c.froude) << ',' << csvField(c.regime) << ',' << c.regimeVotes << ','
+      out << csvText(c.caseLabel) << ',' << num(c.rpm) << ',' << num(c.volumeRatio) << ','
+          << num(c.froude) << ',' << csvText(c.regime) << ',' << c.regimeVotes << ','
           << c.runs.size() << ',' << q[i].name << ',' << num(v.value) << ',' << num(v.sd) << ','
           << v.n << ',' << num(v.low) << ',' << num(v.high) << ','
           << (q[i].bootstrap ? "bootstrap95" : "t95") << '\n';

@@ -1,6 +1,7 @@
 #include "study/analysis/report.h"
 
 #include "study/analysis/cases.h"
+#include "study/analysis/csv.h"
 #include "study/analysis/stats.h"
 
 #include <algorithm>
@@ -27,13 +28,6 @@ bool same(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(1.0, s
 
 }  // namespace
 
-std::string csvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += (c == '"') ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
 std::string summaryCsvHeader() {
   return "run,case,replicate,rpm,volume_ratio,froude,regime,airborne_fraction,rest_fraction,"
          "surface_bend_deg,carried_fraction,repose_angle_deg,repose_spread_deg,"
@@ -46,9 +40,9 @@ std::string summaryCsvHeader() {
 
 std::string summaryCsvRow(const RunSummary& r) {
   std::ostringstream s;
-  s << csvField(r.run) << ',' << csvField(r.caseLabel) << ',' << r.replicate << ','
+  s << csvText(r.run) << ',' << csvText(r.caseLabel) << ',' << r.replicate << ','
     << fmt(r.rpm) << ',' << fmt(r.volumeRatio) << ',' << fmt(r.froude) << ','
-    << csvField(r.regime) << ',' << fmt(r.airborneFraction) << ',' << fmt(r.restFraction) << ','
+    << csvText(r.regime) << ',' << fmt(r.airborneFraction) << ',' << fmt(r.restFraction) << ','
     << fmt(r.surfaceBend_deg) << ',' << fmt(r.carriedFraction) << ',' << fmt(r.reposeAngle_deg)
     << ',' << fmt(r.reposeSpread_deg) << ',' << fmt(r.weightedLaceyBulk) << ','
     << fmt(r.weightedLaceySurface) << ',' << fmt(r.weightedLaceyBulkGridMean) << ','

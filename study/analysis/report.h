@@ -45,7 +45,6 @@ struct RunSummary {
   double runTime_s = 0;               //   within runRevolutions / runTime_s")
 };
 
-std::string csvField(const std::string& text);  // quoted when it holds a comma, quote or newline
 std::string summaryCsvHeader();               // the column names, comma-separated, no newline
 std::string summaryCsvRow(const RunSummary&);  // one row, same order, no newline
 void writeSummaryCsv(std::ostream& out, std::span<const RunSummary> runs);  // header + rows

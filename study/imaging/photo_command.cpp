@@ -15,6 +15,7 @@
 #include "study/imaging/bright_spots.h"
 #include "study/imaging/cli_args.h"
 #include "study/imaging/default_reading.h"
+#include "study/imaging/photo_summary.h"
 #include "study/imaging/validation.h"
 
 namespace drumseg::imaging {
@@ -177,10 +178,6 @@ SpotReading readBeads(const GrayImage& gray, const DrumCircle& drum, const Argum
   return detectWith(gray, drum, spots, origin);
 }
 
-const char* const kIndexHeader =
-    "image,width_px,height_px,drum_cx_px,drum_cy_px,drum_r_px,threshold,small_area_px,"
-    "big_area_px,big,small,weighted_lacey,lacey,small_fraction,cells_used\n";
-
 // Writes <stem>_detections.csv, <stem>_index.csv and <stem>_annotated.png into `out`, prints
 // the image's line and returns its photo_summary.csv row.
 std::string writeResults(const fs::path& file, const render::Image& image,
@@ -200,20 +197,20 @@ std::string writeResults(const fs::path& file, const render::Image& image,
   const std::string stem = file.stem().string();
   writeText(out / (stem + "_detections.csv"), csv.str());
   const SpotOptions& spots = reading.spots;
-  std::ostringstream row;
-  row << file.string() << ',' << image.width << ',' << image.height << ','
-      << fmt(drum.centreX_px) << ',' << fmt(drum.centreY_px) << ',' << fmt(drum.radius_px) << ','
-      << spots.threshold << ',' << spots.smallMinArea_px << ',' << spots.bigMinArea_px << ','
-      << nBig << ',' << nSmall << ',' << fmt(index.weightedLacey) << ',' << fmt(index.lacey)
-      << ',' << fmt(index.smallFraction) << ',' << index.cellsUsed << '\n';
-  writeText(out / (stem + "_index.csv"), kIndexHeader + row.str());
+  const std::string row = photoSummaryRow(
+      file.string(), {std::to_string(image.width), std::to_string(image.height), fmt(drum.centreX_px),
+                      fmt(drum.centreY_px), fmt(drum.radius_px), std::to_string(spots.threshold),
+                      std::to_string(spots.smallMinArea_px), std::to_string(spots.bigMinArea_px),
+                      std::to_string(nBig), std::to_string(nSmall), fmt(index.weightedLacey),
+                      fmt(index.lacey), fmt(index.smallFraction), std::to_string(index.cellsUsed)});
+  writeText(out / (stem + "_index.csv"), kPhotoSummaryHeader + row);
   render::writePng(annotate(image, detections, drum), out / (stem + "_annotated.png"));
   std::cout << file.string() << ": " << nBig << " big, " << nSmall
             << " small, weighted Lacey M = " << fmt(index.weightedLacey) << " (Lacey "
             << fmt(index.lacey) << ", " << index.cellsUsed << " cells, threshold "
             << spots.threshold << ", big >= " << spots.bigMinArea_px << " px " << reading.origin
             << ")\n";
-  return row.str();
+  return row;
 }
 
 // Several images share one --drum only if they have the same size (the paper's step 1).
@@ -284,7 +281,7 @@ int photoCommand(const std::vector<std::string>& args) {
     throw std::runtime_error("--out: cannot create the folder '" + a.out.string() +
                              "': " + ec.message());
   }
-  std::string summary = kIndexHeader;
+  std::string summary = kPhotoSummaryHeader;
   FirstImage first;
   for (const fs::path& file : a.images) {
     const render::Image image = render::readImage(file, a.read);

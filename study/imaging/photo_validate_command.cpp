@@ -15,6 +15,7 @@
 
 #include "render/chart.h"
 #include "render/context.h"
+#include "study/analysis/csv.h"
 #include "study/imaging/cli_args.h"
 #include "study/imaging/photo_validate.h"
 #include "study/imaging/povray_command.h"
@@ -279,8 +280,9 @@ std::vector<RobustnessPoint> robustnessCurves(const std::vector<Tile>& tiles,
     for (double p : params) {
       points.push_back(robustnessPoint(effect, p, pictures, options));
       const RobustnessPoint& r = points.back();
-      csv << effect << ',' << fmt(p) << ',' << fmt(r.bigRecognition) << ',' << fmt(r.smallRecognition) << ','
-          << fmt(r.visibleIndexRelativeError) << ',' << fmt(r.concentrationError) << ",\"" << r.failure << "\"\n";
+      csv << analysis::csvText(effect) << ',' << fmt(p) << ',' << fmt(r.bigRecognition) << ','
+          << fmt(r.smallRecognition) << ',' << fmt(r.visibleIndexRelativeError) << ','
+          << fmt(r.concentrationError) << ',' << analysis::csvText(r.failure) << "\n";
       std::cout << effect << " " << fmt(p) << ": big " << pct(r.bigRecognition) << ", small "
                 << pct(r.smallRecognition) << (r.failure.empty() ? "" : " " + r.failure) << std::endl;
     }

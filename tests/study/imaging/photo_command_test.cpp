@@ -7,11 +7,13 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <iterator>
 #include <functional>
 #include <sstream>
 
 #include "render/image_io.h"
 #include "render/photo.h"
+#include "study/analysis/csv.h"
 #include "study/imaging/bright_spots.h"
 #include "tests/study/imaging/test_beds.h"
 
@@ -106,6 +108,37 @@ TEST(PhotoCommand, WritesDetectionsIndexAndAnnotatedPicture) {
   EXPECT_EQ(annotated.width, 960);
   EXPECT_EQ(annotated.height, 600);
   EXPECT_EQ(lines(out / "photo_summary.csv").size(), 2u);
+}
+
+// Issue 31: image names holding a comma, a newline or a leading '=' broke photo_summary.csv's
+// rows or became spreadsheet formulas. Each name is now one RFC 4180 cell, neutralised.
+TEST(PhotoCommand, SummaryKeepsOddImageNamesInTheirCells) {
+  const fs::path dir = scratch() / "odd names";
+  const fs::path out = scratch() / "odd_out";
+  fs::create_directories(dir);
+  const std::vector<std::string> names = {"a,b.png", "two\nlines.png", "=HYPERLINK(\"x\",\"y\").png"};
+  std::vector<std::string> args;
+  for (const auto& n : names) {
+    fs::copy_file(photoFile(), dir / n, fs::copy_options::overwrite_existing);
+    args.push_back(n);  // relative, so that the '=' leads the cell
+  }
+  for (const char* a : {"--drum", "480,300,288", "--drum-radius-m", "0.05", "--big-area", "9", "--out"})
+    args.push_back(a);
+  args.push_back(out.string());
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir);
+  const int rc = imaging::photoCommand(args);
+  fs::current_path(cwd);
+  ASSERT_EQ(rc, 0);
+  std::ifstream in(out / "photo_summary.csv", std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto rows = analysis::parseCsv(text);
+  ASSERT_EQ(rows.size(), 4u) << text;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    ASSERT_EQ(rows[i + 1].size(), rows[0].size()) << text;
+    EXPECT_EQ(rows[i + 1][0], i == 2 ? "'" + names[i] : names[i]);
+    EXPECT_EQ(rows[i + 1][1], "960");
+  }
 }
 
 TEST(PhotoCommand, FindsTheDrumAndCalibrates) {
