@@ -1,5 +1,7 @@
 #include "study/slurm.h"
 
+#include "study/make_text.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -64,7 +66,7 @@ std::string header(const ScriptPaths& p, const std::string& what) {
 
 std::string makeCommand(const ScriptPaths& p, const std::string& target, int cpus) {
   return "make --no-print-directory -j" + std::to_string(cpus) + " -f " + shellWord((p.outDir / "study.mk").string()) +
-         " DRUMSEG=" + shellWord(p.drumseg.string()) + " " + target + "\n";
+         " " + shellWord("DRUMSEG=" + makeValue(shellWord(p.drumseg.string()))) + " " + target + "\n";
 }
 
 }  // namespace

@@ -268,17 +268,18 @@ TEST(Plan, CopiedOutputFolderIsSelfContained) {
   int inCopy = 0;
   for (std::string w; words >> w;) {
     if (w.find(d.path().string()) == std::string::npos) continue;
-    while (w.back() == ';') w.pop_back();
+    while (w.back() == ';' || w.back() == '\'') w.pop_back();
+    if (w.front() == '\'') w.erase(0, 1);  // study.mk quotes every path for the shell
     EXPECT_TRUE(w == copy.string() || w.rfind(copy.string() + "/", 0) == 0) << w;
     ++inCopy;
   }
   for (const RunSpec& r : p.study.runs) {
-    EXPECT_NE(s.out.find("/bin/echo run " + (copy / "runs" / r.id / "params.yaml").string()), std::string::npos) << s.out;
-    EXPECT_NE(s.out.find("/bin/echo analyze " + (copy / "runs" / r.id / "run.h5").string()), std::string::npos) << s.out;
+    EXPECT_NE(s.out.find("/bin/echo run '" + (copy / "runs" / r.id / "params.yaml").string() + "'"), std::string::npos) << s.out;
+    EXPECT_NE(s.out.find("/bin/echo analyze '" + (copy / "runs" / r.id / "run.h5").string() + "'"), std::string::npos) << s.out;
   }
-  EXPECT_NE(s.out.find("/bin/echo figures " + (copy / "study.yaml").string() + " --out " + copy.string()),
+  EXPECT_NE(s.out.find("/bin/echo figures '" + (copy / "study.yaml").string() + "' --out '" + copy.string() + "'"),
             std::string::npos) << s.out;
-  EXPECT_NE(s.out.find("status " + (copy / "study.yaml").string() + " --out " + copy.string()), std::string::npos)
+  EXPECT_NE(s.out.find("status '" + (copy / "study.yaml").string() + "' --out '" + copy.string() + "'"), std::string::npos)
       << s.out;
   EXPECT_GE(inCopy, 4 * 2 + 2 + 2);
 }

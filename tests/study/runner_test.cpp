@@ -187,11 +187,11 @@ TEST(Plan, WritesMakeTargetsAndRewritesOnlyChangedFiles) {
     EXPECT_NE(mk.find("$(D)/runs/" + r.id + "/analysis.h5: $(D)/runs/" + r.id + "/run.h5"), std::string::npos);
     EXPECT_NE(mk.find("$(D)/beds/" + r.bedId + ".bed: $(D)/beds/" + r.bedId + ".yaml"), std::string::npos);
   }
-  for (const char* t : {"\nbeds:", "\nruns:", "\nanalysis:", "\nfigures:", "\nall:", "-k -f $(SELF)"})
+  for (const char* t : {"\nbeds:", "\nruns:", "\nanalysis:", "\nfigures:", "\nall:", "-k -f '$(SELF)'"})
     EXPECT_NE(mk.find(t), std::string::npos) << t;
   // `all` settles every bed before any run is started, so make starts the runs in list order.
-  ASSERT_NE(mk.find("-f $(SELF) beds;"), std::string::npos);
-  EXPECT_LT(mk.find("-f $(SELF) beds;"), mk.find("-f $(SELF) outputs;"));
+  ASSERT_NE(mk.find("-f '$(SELF)' beds;"), std::string::npos);
+  EXPECT_LT(mk.find("-f '$(SELF)' beds;"), mk.find("-f '$(SELF)' outputs;"));
   EXPECT_GT(p1.cost.runParticleSteps, 0);
   EXPECT_NE(log.str().find("core-hours"), std::string::npos);
   // The same study again: nothing rewritten.

@@ -1,0 +1,162 @@
+// Issue 31: names that reach study.mk and the Slurm scripts. A folder make or the shell would
+// read ($, quotes, spaces) is refused by `drumseg plan` before anything is written, and stops
+// study.mk before any recipe when a planned folder is renamed to it; the study file's name
+// (any bytes) reaches only a comment; the drumseg command's path is one shell word.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <sstream>
+
+#include "study/make_text.h"
+#include "study/plan.h"
+#include "study/slurm.h"
+#include "test_util.h"
+
+namespace drumseg::study {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::readText;
+using testing::ScratchDir;
+using testing::writeText;
+
+const char* kTiny =
+    "study: tiny\n"
+    "drum: {radius_m: 0.008, length_m: 0.003}\n"
+    "integration: {threads: 1, max_overlap_fraction: 0.5}\n"
+    "fill: {seed: 3, max_settle_time_s: 0.3}\n"
+    "run: {revolutions: 0.3, frames_per_revolution: 20, checkpoint_every_revolutions: 0.1}\n"
+    "matrix:\n  drum.rpm: [30]\n";
+
+struct Shell {
+  int rc = -1;
+  std::string out;  // stdout and stderr
+};
+Shell shell(const std::string& command) {
+  Shell s;
+  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
+  if (!p) return s;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) s.out.append(buf, n);
+  const int status = ::pclose(p);
+  s.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return s;
+}
+
+PlanResult planTiny(const std::string& studyFile, const fs::path& out, const std::string& drumseg = "/bin/echo") {
+  PlanOptions opt;
+  opt.calibrate = 0;
+  opt.drumsegPath = drumseg;
+  std::ostringstream log;
+  return planStudy(studyFile, out, opt, log);
+}
+
+// `make -f <mk> <target>` run from `dir`, outside any make of ours.
+Shell make(const fs::path& dir, const std::string& mk, const std::string& target) {
+  return shell("cd " + slurm::shellWord(dir.string()) + " && env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -f " +
+               slurm::shellWord(mk) + " " + target);
+}
+
+std::string planError(const std::string& studyFile, const fs::path& out) {
+  try {
+    planTiny(studyFile, out);
+  } catch (const StudyError& e) {
+    return e.what();
+  }
+  return "(nothing thrown)";
+}
+
+TEST(GeneratedNames, PlanRefusesOutFoldersMakeOrTheShellWouldRead) {
+  ScratchDir d("names_refused");
+  writeText(d.file("tiny.yaml"), kTiny);
+  const struct {
+    const char* out;
+    const char* named;
+  } cases[] = {{"sec/x$(touch${IFS}PWNED)", "character '$' (position "},
+               {"sec/it's", "character ''' (position "},
+               {"sec/my study", "character ' ' (a space) (position "}};
+  for (const auto& c : cases) {
+    const std::string e = planError(d.file("tiny.yaml"), d.path() / c.out);
+    EXPECT_NE(e.find("--out " + (d.path() / c.out).string() + ": " + c.named), std::string::npos) << e;
+    EXPECT_NE(e.find("may hold only A-Z a-z 0-9 . _ - + , @ / (make cannot quote"), std::string::npos) << e;
+  }
+  EXPECT_FALSE(fs::exists(d.path() / "sec"));  // refused before anything is written
+  EXPECT_FALSE(fs::exists(d.path() / "PWNED"));
+  const std::string tab = planError(d.file("tiny.yaml"), d.path() / "a\tb");
+  EXPECT_NE(tab.find("character \\x09 (position "), std::string::npos) << tab;
+  // The allowed punctuation plans.
+  EXPECT_NO_THROW(planTiny(d.file("tiny.yaml"), d.path() / "ok_1.2+3,4@5-6"));
+}
+
+// The issue's injection: a planned folder renamed to a name with $(...) (or a quote, or a
+// space) is refused by study.mk itself; nothing runs, so the marker file never appears.
+TEST(GeneratedNames, StudyMkInARenamedFolderStopsBeforeAnyRecipe) {
+  ScratchDir d("names_renamed");
+  writeText(d.file("tiny.yaml"), kTiny);
+  planTiny(d.file("tiny.yaml"), d.path() / "planned");
+  const struct {
+    const char* folder;
+    const char* says;
+  } cases[] = {{"x$(touch${IFS}PWNED)", "holds characters make cannot quote ($(${})); allowed: A-Z a-z 0-9 . _ - + , @ /"},
+               {"it's", "holds characters make cannot quote ('); allowed: A-Z a-z 0-9 . _ - + , @ /"},
+               {"my study", "cannot find itself at"}};
+  for (const auto& c : cases) {
+    fs::rename(d.path() / (fs::exists(d.path() / "planned") ? "planned" : "moved"), d.path() / c.folder);
+    const Shell s = make(d.path(), std::string(c.folder) + "/study.mk", "all");
+    EXPECT_NE(s.rc, 0) << c.folder << ": " << s.out;
+    EXPECT_NE(s.out.find(c.says), std::string::npos) << s.out;
+    EXPECT_EQ(s.out.find("echo"), std::string::npos) << s.out;  // no recipe ran
+    EXPECT_FALSE(fs::exists(d.path() / "PWNED")) << c.folder;
+    fs::rename(d.path() / c.folder, d.path() / "moved");
+  }
+  // Back under a safe name it runs (the stand-in drumseg is /bin/echo).
+  const Shell s = make(d.path(), "moved/study.mk", "beds");
+  EXPECT_EQ(s.rc, 0) << s.out;
+  EXPECT_NE(s.out.find("bed " + (d.path() / "moved" / "beds").string()), std::string::npos) << s.out;
+}
+
+// A study file named "n<newline>$(shell touch PWNED5).yaml": its name went raw into study.mk's
+// header comment, and the line after the newline was make code run when make read the file.
+TEST(GeneratedNames, StudyFileNameReachesOnlyAComment) {
+  ScratchDir d("names_study_file");
+  const std::string name = d.file("n\n$(shell touch PWNED5)\\.yaml");
+  writeText(name, kTiny);
+  const PlanResult p = planTiny(name, d.path() / "o");
+  const std::string mk = readText((p.outDir / "study.mk").string());
+  EXPECT_NE(mk.find("# Generated by `drumseg plan " + d.path().string() + "/n?$(shell touch PWNED5)?.yaml`"),
+            std::string::npos) << mk.substr(0, 200);
+  const Shell s = make(d.path(), "o/study.mk", "-n beds");
+  EXPECT_EQ(s.rc, 0) << s.out;
+  EXPECT_FALSE(fs::exists(d.path() / "PWNED5"));
+  EXPECT_EQ(makeComment("a\r\nb\x7f\\"), "a??b??");
+}
+
+// The drumseg command's path is one shell word in study.mk, whatever it holds, and a $ in it
+// is not a make variable.
+TEST(GeneratedNames, DrumsegPathWithSpaceQuoteAndDollarIsOneWord) {
+  ScratchDir d("names_drumseg");
+  writeText(d.file("tiny.yaml"), kTiny);
+  const fs::path bin = d.path() / "my bin" / "it's $HOME drumseg";
+  writeText(bin.string(), "#!/bin/sh\nprintf '%s|' \"$@\" > \"$(dirname \"$0\")/args\"\n");
+  fs::permissions(bin, fs::perms::owner_all);
+  const PlanResult p = planTiny(d.file("tiny.yaml"), d.path() / "o", bin.string());
+  const Shell s = make(d.path(), "o/study.mk", "beds");
+  ASSERT_EQ(s.rc, 0) << s.out;
+  EXPECT_EQ(readText((bin.parent_path() / "args").string()),
+            "bed|" + (p.outDir / "beds" / (p.study.runs[0].bedId + ".yaml")).string() + "|");
+  EXPECT_THROW(makeValue("a\nb"), StudyError);
+  EXPECT_EQ(makeValue("$(x)"), "$$(x)");
+}
+
+// The Slurm scripts call make with the same quoting: DRUMSEG=... is one word for the shell
+// and a value for make.
+TEST(GeneratedNames, SlurmScriptsPassTheDrumsegPathWhole) {
+  const slurm::ScriptPaths p{"/x/it's $HOME/drumseg", "/x/out", "/x/s.yaml", "s"};
+  const std::string script = slurm::bedsScript(p, 2);
+  EXPECT_NE(script.find("-f '/x/out/study.mk' 'DRUMSEG='\\''/x/it'\\''\\'\\'''\\''s $$HOME/drumseg'\\''' beds\n"),
+            std::string::npos) << script;
+}
+
+}  // namespace
+}  // namespace drumseg::study
