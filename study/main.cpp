@@ -109,8 +109,14 @@ int cmdStatus(const Args& in) {
   StudySpec st = loadStudy(a[0]);
   const std::string dir = out.empty() ? defaultOut(a[0]) : out;
   std::vector<RunState> states = studyStatus(st, dir);
-  addSlurmJobs(states, dir);
+  const SlurmView slurm = addSlurmJobs(states, dir);
   std::cout << formatStatusTable(states);
+  if (!slurm.reachable) {
+    // A queued or running task is not "gone": submitting again now could run it twice.
+    std::cerr << "drumseg status: Slurm not reachable, states unknown (squeue: " << slurm.why
+              << "); do not resubmit until squeue answers\n";
+    return 1;
+  }
   return 0;
 }
 
@@ -124,7 +130,7 @@ const Command kCommands[] = {
     {"plan", "plan STUDY.yaml [--out DIR] [--calibrate|--no-calibrate] [--jobs N]",
      "validate a study, write its run specs and DIR/study.mk, print the estimated cost", cmdPlan},
     {"submit", "submit STUDY.yaml --slurm [--out DIR] [--partition P] [--account A] [--time HH:MM:SS] "
-               "[--cpus-per-task N] [--mem M] [--max-parallel K] [--dry-run]",
+               "[--cpus-per-task N] [--mem M] [--max-parallel K] [--calibrate|--no-calibrate] [--dry-run]",
      "submit the study's unfinished runs to Slurm as a job array, beds before and figures after",
      submitCommand},
     {"bed", "bed DIR/beds/<bedId>.yaml", "fill and settle one bed (called by study.mk)", cmdBed},

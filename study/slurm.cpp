@@ -160,6 +160,29 @@ std::map<std::string, std::string> parseSqueue(const std::string& text) {
   return jobs;
 }
 
+std::map<std::string, std::string> parseSacct(const std::string& text) {
+  std::map<std::string, std::string> jobs;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    const auto bar = line.find('|');
+    if (bar == std::string::npos || bar == 0) continue;
+    std::istringstream state(line.substr(bar + 1));
+    std::string word;
+    if (state >> word) jobs[line.substr(0, bar)] = word;
+  }
+  return jobs;
+}
+
+std::string finalStateFromLog(const std::string& logText) {
+  const auto has = [&](const char* s) { return logText.find(s) != std::string::npos; };
+  if (has("DUE TO TIME LIMIT")) return "TIMEOUT";
+  if (has("DUE TO PREEMPTION")) return "PREEMPTED";
+  if (has(" CANCELLED AT ")) return "CANCELLED";
+  if (has("oom-kill") || has("Exceeded job memory limit")) return "OUT_OF_MEMORY";
+  if (has(": FAILED: ")) return "FAILED";
+  return "";
+}
+
 bool isActiveState(const std::string& state) {
   static const std::set<std::string> active = {"PENDING",  "RUNNING",      "CONFIGURING", "COMPLETING",
                                                "REQUEUED", "REQUEUE_HOLD", "REQUEUE_FED", "RESIZING",

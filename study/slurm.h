@@ -70,6 +70,15 @@ std::map<std::string, std::string> parseSqueue(const std::string& text);
 // Pending, running or about to run again (not a final state).
 bool isActiveState(const std::string& state);
 
+// sacct -n -P -X -o JobID,State lines -> job id -> state, its first word ("CANCELLED by 0"
+// -> "CANCELLED").
+std::map<std::string, std::string> parseSacct(const std::string& text);
+// The final state a job's log tells, for a cluster without accounting: slurmstepd's "*** JOB
+// 12 ON n1 CANCELLED AT ... DUE TO TIME LIMIT ***" -> TIMEOUT, "... DUE TO PREEMPTION" ->
+// PREEMPTED, other "CANCELLED AT" -> CANCELLED, "oom-kill" or "Exceeded job memory limit" ->
+// OUT_OF_MEMORY, drumseg's "FAILED:" line -> FAILED; "" when the log tells none.
+std::string finalStateFromLog(const std::string& logText);
+
 struct LedgerEntry {
   std::string jobId, kind, runId;  // runId "-" for beds and figures jobs
 };

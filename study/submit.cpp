@@ -4,7 +4,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <fstream>
+#include <functional>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -16,6 +19,7 @@
 #include "study/config.h"
 #include "study/plan.h"
 #include "study/progress.h"
+#include "study/run_journal.h"
 #include "study/runner.h"
 #include "study/slurm.h"
 
@@ -102,7 +106,8 @@ int intOption(std::vector<std::string>& a, const std::string& flag, int fallback
 
 const char* kUsage =
     "usage: drumseg submit STUDY.yaml --slurm [--out DIR] [--partition P] [--account A] [--time HH:MM:SS]\n"
-    "                      [--cpus-per-task N] [--mem M] [--max-parallel K] [--dry-run]";
+    "                      [--cpus-per-task N] [--mem M] [--max-parallel K] [--calibrate|--no-calibrate]\n"
+    "                      [--dry-run]";
 
 // Thread speed-up of one run: 1.9x on 2 threads as measured (docs/performance.md); above that,
 // an assumed 90 % efficiency per doubling (not measured here: a 2-core machine).
@@ -120,20 +125,42 @@ struct Plan {
   sl::ActiveJobs active;
   bool bedsNeeded = false;
   double longestEstimate_s = 0;
+  std::string longestRun;
 };
 
-// Prints each run's estimate on `threads` threads; returns --time for the longest.
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The part of run `r` still to run: the steps after its checkpoint over all its steps, 1
+// without a usable checkpoint (a resubmitted run resumes there, so only the rest costs time).
+double remainingFraction(const RunSpec& r, const fs::path& outDir) {
+  const fs::path ck = runDirectory(outDir, r.id) / "checkpoint.bin";
+  Checkpoint c;
+  if (!fs::exists(ck) || !decode(slurp(ck), c) || c.runId != r.id || c.frames < 1) return 1.0;
+  const FrameSchedule s = frameSchedule(r);
+  if (c.frames >= s.frames || s.totalSteps() <= 0) return 1.0;
+  return 1.0 - static_cast<double>(s.stepOfFrame(c.frames - 1)) / static_cast<double>(s.totalSteps());
+}
+
+// Prints each run's estimate on `threads` threads (the rest after its checkpoint, for a run
+// that has one); returns --time for the longest.
 std::string estimateTable(Plan& p, int threads, std::ostream& out) {
   out << "  estimated wall time per run on " << threads << " thread(s) (" << p.planned.cost.speedSource << ", x"
       << threadSpeedup(threads) << " for the threads):\n";
   for (const RunSpec* r : p.toSubmit) {
-    const double s = p.planned.cost.runSeconds.at(r->id) / threadSpeedup(threads);
-    p.longestEstimate_s = std::max(p.longestEstimate_s, s);
-    out << "    " << r->id << "  " << r->label << "  " << formatDuration(s) << "\n";
+    const double rest = remainingFraction(*r, p.planned.outDir);
+    const double s = rest * p.planned.cost.runSeconds.at(r->id) / threadSpeedup(threads);
+    if (s > p.longestEstimate_s) p.longestEstimate_s = s, p.longestRun = r->id;
+    char done[32];
+    std::snprintf(done, sizeof done, "%.0f", 100 * (1 - rest));
+    out << "    " << r->id << "  " << r->label << "  " << formatDuration(s)
+        << (rest < 1 ? std::string(" (the rest after its checkpoint at ") + done + " %)" : "") << "\n";
   }
-  const std::string limit = sl::timeLimitFor(p.longestEstimate_s);
-  out << "  --time " << limit << " for every task (1.5 x the longest estimate + 10 min)\n";
-  return limit;
+  return sl::timeLimitFor(p.longestEstimate_s);
 }
 
 // Job id from `sbatch --parsable` ("123" or "123;cluster"), or "" with the output kept in `why`.
@@ -173,10 +200,20 @@ int submitCommand(const std::vector<std::string>& in) {
   o.timeLimit = takeOption(a, "--time");
   o.cpusPerTask = intOption(a, "--cpus-per-task", 1, 1, 1024);
   o.maxParallel = intOption(a, "--max-parallel", 0, 0, 100000);
-  if (!slurm || a.size() != 1 || a[0].rfind("--", 0) == 0) {
-    std::cerr << kUsage << "\n(the only scheduler is Slurm: --slurm is required)\n";
+  const bool calibrate = takeFlag(a, "--calibrate"), noCalibrate = takeFlag(a, "--no-calibrate");
+  for (const auto& x : a) {
+    if (x.rfind("--", 0) != 0) continue;
+    std::cerr << kUsage << "\ndrumseg submit: unknown option " << x << "\n";
     return 2;
   }
+  if (!slurm || a.size() != 1) {
+    std::cerr << kUsage << "\ndrumseg submit: "
+              << (!slurm ? "--slurm is required (the only scheduler is Slurm)"
+                         : "one study file expected, got " + std::to_string(a.size()))
+              << "\n";
+    return 2;
+  }
+  if (calibrate && noCalibrate) throw StudyError("drumseg submit: --calibrate and --no-calibrate exclude each other");
   if (!o.timeLimit.empty() && sl::parseTimeLimit(o.timeLimit) <= 0) {
     throw StudyError("drumseg submit: --time " + o.timeLimit + ": expected HH:MM:SS, MM:SS, minutes or D-HH:MM:SS");
   }
@@ -190,6 +227,7 @@ int submitCommand(const std::vector<std::string>& in) {
 
   Plan p;
   PlanOptions planOptions;
+  planOptions.calibrate = calibrate ? 1 : noCalibrate ? 0 : -1;  // as drumseg plan has them
   p.planned = planStudy(studyPath, out, planOptions, std::cout);
   const StudySpec& st = p.planned.study;
   const fs::path outDir = p.planned.outDir;
@@ -233,7 +271,15 @@ int submitCommand(const std::vector<std::string>& in) {
   writeIfChanged(p.slurmDir / "beds.sbatch", sl::bedsScript(p.paths, cpus));
   writeIfChanged(p.slurmDir / "runs.sbatch", sl::runsScript(p.paths, cpus));
   writeIfChanged(p.slurmDir / "figures.sbatch", sl::figuresScript(p.paths, cpus));
-  const std::string runTime = o.timeLimit.empty() && !p.toSubmit.empty() ? estimateTable(p, cpus, std::cout) : o.timeLimit;
+  const std::string estimated = p.toSubmit.empty() ? "" : estimateTable(p, cpus, std::cout);
+  const std::string runTime = o.timeLimit.empty() ? estimated : o.timeLimit;
+  if (!p.toSubmit.empty() && o.timeLimit.empty())
+    std::cout << "  --time " << runTime << " for every task (1.5 x the longest estimate + 10 min)\n";
+  if (!p.toSubmit.empty() && !o.timeLimit.empty() && sl::parseTimeLimit(o.timeLimit) < p.longestEstimate_s)
+    std::cerr << "drumseg submit: warning: --time " << o.timeLimit << " is below the estimate of run " << p.longestRun
+              << " (" << formatDuration(p.longestEstimate_s) << "; suggested --time " << estimated
+              << "): Slurm stops such tasks at the limit, and each resumes from its last checkpoint only when "
+                 "submitted again\n";
   // Submission N's index file: N counts the run arrays in the ledger (a dry run's is overwritten).
   std::set<std::string> arrays;
   for (const auto& e : ledger)
@@ -306,22 +352,63 @@ int submitCommand(const std::vector<std::string>& in) {
   return 0;
 }
 
-void addSlurmJobs(std::vector<RunState>& states, const fs::path& outDir) {
-  const std::vector<sl::LedgerEntry> ledger = sl::readLedger(outDir / "slurm" / "jobs.tsv");
-  if (ledger.empty()) return;
-  std::map<std::string, std::string> queue;
-  const bool asked = onPath("squeue");
-  if (asked) queue = sl::parseSqueue(runCommand({"squeue", "-h", "-r", "-o", "%i %T"}).output);
+namespace {
+
+// The final states sacct gives for `jobs`; empty where sacct is missing or has no accounting.
+std::map<std::string, std::string> sacctStates(const std::vector<std::string>& jobs) {
+  if (jobs.empty() || !onPath("sacct")) return {};
+  std::string list;
+  for (const auto& j : jobs) list += (list.empty() ? "" : ",") + j;
+  const CommandResult r = runCommand({"sacct", "-n", "-P", "-X", "-o", "JobID,State", "-j", list});
+  return r.exitCode == 0 ? sl::parseSacct(r.output) : std::map<std::string, std::string>{};
+}
+
+// "left the queue: TIMEOUT (sacct)", or from the job's log, or "final state unknown".
+std::string leftQueueText(const std::string& job, const std::map<std::string, std::string>& finals,
+                          const fs::path& outDir) {
+  if (auto f = finals.find(job); f != finals.end()) return " left the queue: " + f->second + " (sacct)";
+  const fs::path log = outDir / "slurm" / "logs" / ("runs-" + job + ".out");
+  std::ifstream in(log, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string state = sl::finalStateFromLog(text.str());
+  if (!state.empty()) return " left the queue: " + state + " (its log " + log.string() + ")";
+  return " left the queue, final state unknown (no sacct record, nothing in " + log.string() + ")";
+}
+
+}  // namespace
+
+SlurmView addSlurmJobs(std::vector<RunState>& states, const fs::path& outDir) {
+  SlurmView view;
   std::map<std::string, std::string> lastJob;
-  for (const auto& e : ledger)
+  for (const auto& e : sl::readLedger(outDir / "slurm" / "jobs.tsv"))
     if (e.kind == "run") lastJob[e.runId] = e.jobId;
-  for (auto& s : states) {
-    auto it = lastJob.find(s.id);
-    if (it == lastJob.end()) continue;
-    auto q = queue.find(it->second);
-    s.slurmJob = "Slurm job " + it->second +
-                 (q != queue.end() ? " " + q->second : asked ? ", no longer queued" : " (squeue not found)");
+  if (lastJob.empty()) return view;
+  auto label = [&](const std::function<std::string(const std::string& job)>& what) {
+    for (auto& s : states)
+      if (auto it = lastJob.find(s.id); it != lastJob.end()) s.slurmJob = "Slurm job " + it->second + what(it->second);
+  };
+  if (!onPath("squeue")) {
+    label([](const std::string&) { return std::string(" (squeue not found)"); });
+    return view;
   }
+  const CommandResult q = runCommand({"squeue", "-h", "-r", "-o", "%i %T"});
+  if (q.exitCode != 0) {
+    view.reachable = false;
+    view.why = q.output.empty() ? "squeue exited with code " + std::to_string(q.exitCode) : q.output;
+    label([](const std::string&) { return std::string(", state unknown (Slurm not reachable)"); });
+    return view;
+  }
+  const std::map<std::string, std::string> queue = sl::parseSqueue(q.output);
+  std::vector<std::string> gone;
+  for (const auto& s : states)  // in the table's order
+    if (auto it = lastJob.find(s.id); it != lastJob.end() && !queue.count(it->second)) gone.push_back(it->second);
+  const std::map<std::string, std::string> finals = sacctStates(gone);
+  label([&](const std::string& job) {
+    auto it = queue.find(job);
+    return it != queue.end() ? " " + it->second : leftQueueText(job, finals, outDir);
+  });
+  return view;
 }
 
 }  // namespace drumseg::study

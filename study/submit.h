@@ -16,8 +16,15 @@ namespace drumseg::study {
 int submitCommand(const std::vector<std::string>& args);
 
 // Fills RunState::slurmJob from DIR/slurm/jobs.tsv: the last job of each run, with its state
-// from squeue when the queue still holds it ("Slurm job 12_3 RUNNING"), else "Slurm job 12_3,
-// no longer queued". Nothing when the study was never submitted or squeue is not installed.
-void addSlurmJobs(std::vector<RunState>& states, const std::filesystem::path& outDir);
+// from squeue while the queue holds it ("Slurm job 12_3 RUNNING"); once it left the queue, the
+// final state from sacct, else from the job's log ("Slurm job 12_3 left the queue: TIMEOUT
+// (sacct)"). Nothing when the study was never submitted; "(squeue not found)" without squeue.
+// When squeue fails (slurmctld down), every state is unknown: reachable is false, and `why`
+// holds squeue's own words.
+struct SlurmView {
+  bool reachable = true;
+  std::string why;
+};
+SlurmView addSlurmJobs(std::vector<RunState>& states, const std::filesystem::path& outDir);
 
 }  // namespace drumseg::study

@@ -6,8 +6,11 @@
 #include <cstdlib>
 #include <fstream>
 #include <regex>
+#include <sys/wait.h>
 
 #include "study/config.h"
+#include "study/plan.h"
+#include "study/run_journal.h"
 #include "study/runner.h"
 #include "study/slurm.h"
 #include "study/submit.h"
@@ -108,6 +111,20 @@ TEST(Slurm, SqueueLinesAndPendingRangesAreRead) {
   EXPECT_EQ(a.runJob, (std::map<std::string, std::string>{{"a", "12_0"}, {"c", "12_2"}}));  // b finished, d done
   EXPECT_EQ(a.kindJob, (std::map<std::string, std::string>{{"figures", "13"}}));           // the beds job is gone
   EXPECT_EQ(a.arrayJobs, (std::set<std::string>{"12"}));
+}
+
+TEST(Slurm, FinalStatesAreReadFromSacctAndFromTheJobLog) {
+  const auto f = sl::parseSacct("12_3|TIMEOUT\n12_4|CANCELLED by 0\n13|FAILED\n\n|x\n");
+  EXPECT_EQ(f, (std::map<std::string, std::string>{{"12_3", "TIMEOUT"}, {"12_4", "CANCELLED"}, {"13", "FAILED"}}));
+  EXPECT_EQ(sl::finalStateFromLog("slurmstepd: error: *** JOB 17 ON n1 CANCELLED AT 2026-12-22T03:00:00 DUE TO TIME "
+                                  "LIMIT ***\n"),
+            "TIMEOUT");
+  EXPECT_EQ(sl::finalStateFromLog("slurmstepd: error: *** JOB 17 ON n1 CANCELLED AT 2026-12-22T03:00:00 ***\n"),
+            "CANCELLED");
+  EXPECT_EQ(sl::finalStateFromLog("slurmstepd: error: Detected 1 oom-kill event(s) in StepId=17.batch\n"),
+            "OUT_OF_MEMORY");
+  EXPECT_EQ(sl::finalStateFromLog("2026-12-22T03:00:00Z  run r: FAILED: particle 3 left the drum\n"), "FAILED");
+  EXPECT_EQ(sl::finalStateFromLog("run r: done, 31 frames\n"), "");
 }
 
 // A study folder planned for real, with stand-in sbatch / squeue that log their arguments.
@@ -225,6 +242,103 @@ TEST_F(Resubmission, UnknownPartitionAndMissingSbatchAreClear) {
     EXPECT_NE(std::string(e.what()).find("sbatch not found on PATH"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("make study STUDY="), std::string::npos) << e.what();
   }
+}
+
+struct Shell {
+  int rc = -1;
+  std::string out;  // stdout and stderr
+};
+Shell run(const std::string& command) {
+  Shell s;
+  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
+  if (!p) return s;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) s.out.append(buf, n);
+  const int status = ::pclose(p);
+  s.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return s;
+}
+
+// Issue 31: with slurmctld down, status said "no longer queued" for running and pending tasks
+// (rc 0), inviting a second submit of runs still queued.
+TEST_F(Resubmission, StatusWithSlurmDownSaysStatesUnknownAndFails) {
+  ASSERT_EQ(submit({"--no-calibrate"}), 0);
+  writeText((bin_ / "squeue").string(),
+            "#!/bin/sh\necho 'slurm_load_jobs error: Unable to contact slurm controller (connect failure)' >&2\nexit 1\n");
+  const Shell s = run(sl::shellWord((fs::path(DRUMSEG_BINARY_DIR) / "drumseg").string()) + " status " +
+                      sl::shellWord(study_) + " --out " + sl::shellWord(out_.string()));
+  EXPECT_EQ(s.rc, 1) << s.out;
+  EXPECT_NE(s.out.find("drumseg status: Slurm not reachable, states unknown (squeue: slurm_load_jobs error: Unable to "
+                       "contact slurm controller (connect failure))"),
+            std::string::npos) << s.out;
+  EXPECT_NE(s.out.find("[Slurm job 101_0, state unknown (Slurm not reachable)]"), std::string::npos) << s.out;
+  EXPECT_EQ(s.out.find("queued"), std::string::npos) << s.out;
+  EXPECT_EQ(s.out.find("left the queue"), std::string::npos) << s.out;
+}
+
+// A task that left the queue shows Slurm's final state: from sacct, else from its job log.
+TEST_F(Resubmission, StatusShowsTheFinalStateOfTasksThatLeftTheQueue) {
+  ASSERT_EQ(submit({"--no-calibrate"}), 0);  // runs are tasks 101_0 .. 101_3
+  writeText((bin_ / "queue").string(), "101_0 RUNNING\n");
+  writeText((bin_ / "sacct").string(), "#!/bin/sh\necho \"$*\" > \"$(dirname \"$0\")/sacct.args\"\n"
+                                       "printf '101_1|TIMEOUT\\n101_2|CANCELLED by 0\\n'\n");
+  fs::permissions(bin_ / "sacct", fs::perms::owner_all);
+  const fs::path log = out_ / "slurm" / "logs" / "runs-101_3.out";
+  writeText(log.string(), "slurmstepd: error: *** JOB 105 ON n1 CANCELLED AT 2026-12-22T03:00:00 DUE TO TIME LIMIT ***\n");
+  std::vector<RunState> states = studyStatus(loadStudy(study_), out_);
+  EXPECT_TRUE(addSlurmJobs(states, out_).reachable);
+  ASSERT_EQ(states.size(), 4u);
+  EXPECT_EQ(states[0].slurmJob, "Slurm job 101_0 RUNNING");
+  EXPECT_EQ(states[1].slurmJob, "Slurm job 101_1 left the queue: TIMEOUT (sacct)");
+  EXPECT_EQ(states[2].slurmJob, "Slurm job 101_2 left the queue: CANCELLED (sacct)");
+  EXPECT_EQ(states[3].slurmJob, "Slurm job 101_3 left the queue: TIMEOUT (its log " + log.string() + ")");
+  EXPECT_EQ(readText((bin_ / "sacct.args").string()), "-n -P -X -o JobID,State -j 101_1,101_2,101_3\n");
+  // No accounting and no log line: said so, never "no longer queued".
+  fs::remove(log);
+  fs::remove(bin_ / "sacct");
+  states = studyStatus(loadStudy(study_), out_);
+  addSlurmJobs(states, out_);
+  EXPECT_EQ(states[3].slurmJob,
+            "Slurm job 101_3 left the queue, final state unknown (no sacct record, nothing in " + log.string() + ")");
+}
+
+// --time below the estimate warns; a run with a checkpoint is estimated for the rest only.
+TEST_F(Resubmission, TimeBelowTheEstimateWarnsAndResubmitCountsTheCheckpoint) {
+  ASSERT_EQ(submit({"--no-calibrate", "--dry-run"}), 0);
+  const StudySpec st = loadStudy(study_);
+  const RunSpec& r = st.runs[1];
+  const FrameSchedule sched = frameSchedule(r);
+  Checkpoint c;
+  c.runId = r.id;
+  c.frames = (sched.frames + 1) / 2;
+  writeText((runDirectory(out_, r.id) / "checkpoint.bin").string(), encode(c));
+  char percent[16];
+  std::snprintf(percent, sizeof percent, "%.0f",
+                100.0 * static_cast<double>(sched.stepOfFrame(c.frames - 1)) / static_cast<double>(sched.totalSteps()));
+  ::testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStderr();
+  const int rc = submit({"--no-calibrate", "--dry-run", "--time", "00:00:01"});
+  const std::string said = ::testing::internal::GetCapturedStdout(), warned = ::testing::internal::GetCapturedStderr();
+  ASSERT_EQ(rc, 0);
+  EXPECT_NE(said.find(r.id + "  " + r.label + "  "), std::string::npos) << said;
+  EXPECT_NE(said.find(" (the rest after its checkpoint at " + std::string(percent) + " %)\n"), std::string::npos) << said;
+  EXPECT_EQ(said.find("after its checkpoint"), said.rfind("after its checkpoint")) << said;  // only that run has one
+  EXPECT_NE(warned.find("drumseg submit: warning: --time 00:00:01 is below the estimate of run "), std::string::npos)
+      << warned;
+  EXPECT_NE(warned.find("suggested --time 0-00:15:00"), std::string::npos) << warned;
+  EXPECT_NE(said.find("--time=00:00:01"), std::string::npos) << said;  // what was asked is what is submitted
+}
+
+// `submit --no-calibrate` said "--slurm is required": options of plan are options of submit,
+// and an unknown option is named as such.
+TEST_F(Resubmission, OptionsAreNamedWhenWrong) {
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(submit({"--bogus"}), 2);
+  EXPECT_EQ(submitCommand({study_, "--no-calibrate"}), 2);
+  const std::string said = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(said.find("drumseg submit: unknown option --bogus\n"), std::string::npos) << said;
+  EXPECT_NE(said.find("drumseg submit: --slurm is required (the only scheduler is Slurm)\n"), std::string::npos) << said;
+  EXPECT_EQ(said.find("--slurm is required", said.find("--bogus")), said.rfind("--slurm is required")) << said;
 }
 
 }  // namespace
