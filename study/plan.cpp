@@ -312,6 +312,12 @@ PlanResult planStudy(const std::string& studyPath, const fs::path& outDirIn, con
   return res;
 }
 
+namespace {
+
+std::string firstLine(const std::string& text) { return text.substr(0, text.find('\n')); }
+
+}  // namespace
+
 std::vector<RunState> studyStatus(const StudySpec& study, const fs::path& outDir) {
   if (!fs::exists(outDir / "study.mk"))
     throw StudyError(outDir.string() + ": study '" + study.name + "' is not planned here (no study.mk); plan it with: drumseg plan " +
@@ -361,7 +367,16 @@ std::vector<RunState> studyStatus(const StudySpec& study, const fs::path& outDir
       }
     } else {
       s.state = "pending";
-      if (!fs::exists(bedFilePath(outDir, r.bedId))) s.detail = "bed " + r.bedId + " not settled yet";
+      const fs::path bedFailed = outDir / "beds" / (r.bedId + ".failed");
+      const bool settled = fs::exists(bedFilePath(outDir, r.bedId));
+      if (!settled && fs::exists(bedFailed)) {
+        // The bed could not be settled: the run cannot start until that is fixed.
+        s.state = "failed";
+        s.detail = "its bed " + r.bedId + " failed: " + firstLine(slurp(bedFailed)) + " (log: " +
+                   (outDir / "beds" / (r.bedId + ".log")).string() + ")";
+      } else if (!settled) {
+        s.detail = "bed " + r.bedId + " not settled yet";
+      }
     }
     out.push_back(s);
   }

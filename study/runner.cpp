@@ -1,6 +1,7 @@
 #include "study/runner.h"
 
 #include "study/text_file.h"
+#include "study/writer_lock.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -109,9 +110,10 @@ void writeStatus(const fs::path& dir, const std::string& state, std::int64_t fra
   atomicWrite(dir / "status", statusText(state, frame, frames, fraction, eta_s, rate, message));
 }
 
-// The status of a failed run: atomically, or, where that cannot be (a full disk), the existing
-// status file rewritten in place. Returns why neither worked, or "".
-std::string recordFailedStatus(const fs::path& dir, const std::string& text) {
+// A status that must be recorded (a failure, or done after run.h5): atomically, or, where that
+// cannot be (a full disk), the existing status file rewritten in place. Returns why neither
+// worked, or "".
+std::string recordStatus(const fs::path& dir, const std::string& text) {
   std::string why;
   try {
     atomicWrite(dir / "status", text);
@@ -264,14 +266,10 @@ SettledBed readSettledBed(const std::string& bedPath) {
 }
 fs::path bedFilePath(const fs::path& outDir, const std::string& bedId) { return outDir / "beds" / (bedId + ".bed"); }
 
-fs::path makeBed(const std::string& bedYamlPath, std::ostream& console) {
-  RunSpec spec = loadBedFile(bedYamlPath);
-  const fs::path bedPath = fs::path(bedYamlPath).replace_extension(".bed");
-  RunLog log(fs::path(bedYamlPath).replace_extension(".log"), console);
-  if (fs::exists(bedPath)) {
-    log.line("bed " + spec.bedId + ": already settled (" + bedPath.string() + ")");
-    return bedPath;
-  }
+namespace {
+
+// Fills and settles the bed of `spec` and writes it to `bedPath`.
+void settleBed(const RunSpec& spec, const fs::path& bedPath, RunLog& log) {
   const auto [nBig, nSmall] = beadCounts(spec.sim, spec.fill);
   log.line("bed " + spec.bedId + ": filling " + std::to_string(nBig) + " big + " + std::to_string(nSmall) +
            " small beads, volume ratio " + formatNumber(spec.fill.volumeRatio) + ", seed " +
@@ -290,6 +288,33 @@ fs::path makeBed(const std::string& bedYamlPath, std::ostream& console) {
     << rep.fillFraction << " (asked " << spec.fill.fillFraction << "), packing fraction " << rep.packingFraction
     << ", final kinetic energy " << rep.finalKineticEnergy_J << " J per bead";
   log.line(s.str());
+}
+
+}  // namespace
+
+fs::path makeBed(const std::string& bedYamlPath, std::ostream& console) {
+  RunSpec spec = loadBedFile(bedYamlPath);
+  const fs::path bedPath = fs::path(bedYamlPath).replace_extension(".bed");
+  const WriterLock lock(fs::path(bedYamlPath).replace_extension(".lock"), "bed " + spec.bedId);
+  RunLog log(fs::path(bedYamlPath).replace_extension(".log"), console);
+  if (fs::exists(bedPath)) {
+    log.line("bed " + spec.bedId + ": already settled (" + bedPath.string() + ")");
+    return bedPath;
+  }
+  // A failure is kept beside the bed, so that `drumseg status` says so instead of "not settled yet".
+  const fs::path failed = fs::path(bedYamlPath).replace_extension(".failed");
+  removeFile(failed);
+  try {
+    settleBed(spec, bedPath, log);
+  } catch (const std::exception& e) {
+    log.line("bed " + spec.bedId + ": FAILED: " + e.what());
+    try {
+      atomicWrite(failed, std::string(e.what()) + "\n");
+    } catch (const std::exception&) {
+      // No room for the marker either: the log line above and the exit code say it.
+    }
+    throw;
+  }
   return bedPath;
 }
 
@@ -330,7 +355,7 @@ RunOutcome recordFailure(const RunContext& run, const std::string& why) {
     markerError = e.what();
   }
   const std::string statusError =
-      recordFailedStatus(run.paths.dir, statusText("failed", run.frame, run.sched.frames, 0, 0, 0, why));
+      recordStatus(run.paths.dir, statusText("failed", run.frame, run.sched.frames, 0, 0, 0, why));
   if (!markerError.empty() && !statusError.empty())
     run.log.line("run " + id + ": the failure could not be recorded in " + run.paths.dir.string() + " (" +
                  markerError + "; " + statusError + "); its reason is the FAILED line above");
@@ -513,15 +538,26 @@ Provenance provenanceOf(const Checkpoint& ck, const Simulation& sim) {
 
 // Journal -> run.h5 (+ run.xdmf); the journal goes, and the final state stays as
 // checkpoint.bin, so a longer run could continue from it.
-void finishRun(RunContext& run, const Simulation& sim, const BedFile& bed, double rate) {
+// Once run.h5 is in place the run is done: a final checkpoint or status that finds the disk
+// full is logged, not a failure, so that the status, the table and make all say done.
+void finishRun(RunContext& run, const Simulation& sim, const BedFile& bed, double rate, const RunOptions& options) {
   const RunSpec& spec = run.spec;
   journalToRunFile(run.paths.journal, run.paths.h5, runMetaOf(spec, bed, sim, run.paths.params),
                    provenanceOf(run.ck, sim), run.sched.frames, sim.particleCount());
   removeFile(run.paths.journal);
   run.ck.frames = run.sched.frames;
   run.ck.state = sim.checkpoint();
-  atomicWrite(run.paths.checkpoint, encode(run.ck));
-  writeStatus(run.paths.dir, "done", run.sched.frames, run.sched.frames, 1.0, 0, rate, "");
+  try {
+    if (options.finalCheckpointFails) throw fileError("write", run.paths.checkpoint.string() + ".tmp", ENOSPC);
+    atomicWrite(run.paths.checkpoint, encode(run.ck));
+  } catch (const std::exception& e) {
+    removeFile(run.paths.checkpoint);  // a mid-run one, of no use without the journal
+    run.log.line("run " + spec.id + ": run.h5 is complete, but its final checkpoint could not be kept (" + e.what() +
+                 "); a longer run of these parameters would start from the bed");
+  }
+  const std::string statusError =
+      recordStatus(run.paths.dir, statusText("done", run.sched.frames, run.sched.frames, 1.0, 0, rate, ""));
+  if (!statusError.empty()) run.log.line("run " + spec.id + ": run.h5 is complete, but its status could not be updated (" + statusError + ")");
   run.log.line("run " + spec.id + ": done, " + std::to_string(run.sched.frames) + " frames in " +
                run.paths.h5.string() + (run.ck.resumed.empty() ? std::string() : " (resumed: " + run.ck.resumed + ")"));
 }
@@ -547,7 +583,7 @@ RunOutcome runFromBedOrCheckpoint(RunContext& run, const RunOptions& options, st
   const RunOutcome outcome = runFrames(run, sim, journal, options, progress);
   if (outcome != RunOutcome::Done) return outcome;
   progress.finish();
-  finishRun(run, sim, bed, progress.rate());
+  finishRun(run, sim, bed, progress.rate(), options);
   return RunOutcome::Done;
 }
 
@@ -556,6 +592,7 @@ RunOutcome runFromBedOrCheckpoint(RunContext& run, const RunOptions& options, st
 RunOutcome executeRun(const std::string& paramsPath, const RunOptions& options, std::ostream& console) {
   const RunSpec spec = withThreads(loadRunFile(paramsPath), options.threads);
   const RunPaths paths(paramsPath);
+  const WriterLock lock(paths.dir / "lock", "run " + spec.id);  // before anything is touched
   RunLog log(paths.dir / "log.txt", console);
   removeStaleTmpFiles(paths.dir);
   if (fs::exists(paths.h5)) {

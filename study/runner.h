@@ -11,6 +11,8 @@
 //   DIR/runs/<id>/frames.journal   raw frames written so far (deleted when run.h5 is complete)
 //   DIR/runs/<id>/failed    present when the run failed; holds the reason (on a disk too full
 //                           for it, the reason is written over `status` instead: state failed)
+//   DIR/runs/<id>/lock      held (flock) by the process writing the run (study/writer_lock.h)
+//   DIR/beds/<bedId>.lock   the same for a bed; DIR/beds/<bedId>.failed: why settling failed
 //
 // A run restarts from its last checkpoint: the journal is cut back to the frames at that
 // checkpoint and the engine state restored, so the finished run.h5 holds bitwise the same
@@ -62,6 +64,8 @@ struct RunOptions {
   // Tests: return RunOutcome::Stopped after this many frames were written in this call, as if
   // killed (no checkpoint is written at the stop). -1: run to the end.
   std::int64_t stopAfterFrames = -1;
+  // Tests: the final checkpoint's write (after run.h5) fails as on a full disk (ENOSPC).
+  bool finalCheckpointFails = false;
   // Engine threads, overriding integration.threads (0: keep it). The trajectory is bitwise the
   // same for any count, so the run id does not change; provenance records the count used.
   int threads = 0;
