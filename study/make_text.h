@@ -37,4 +37,8 @@ std::string makeValue(std::string_view text);
 // from (a space in the folder's name splits it).
 std::string makeFolderGuard();
 
+// The head of study.mk: the comment naming `studyPath`, DRUMSEG (the command, one shell word),
+// SELF, D, STUDY_FILE and the folder guard. Throws what makeValue throws.
+std::string studyMkPreamble(const std::string& studyPath, const std::string& drumseg);
+
 }  // namespace drumseg::study

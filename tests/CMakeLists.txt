@@ -23,7 +23,8 @@ if(TARGET drumseg_render_gl)
   # The end-to-end test runs the drumseg command itself.
   # The fuzz targets' entry functions, replayed over their corpora (study/fuzz_replay_test.cpp).
   if(TARGET study_tests)
-    target_sources(study_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_entries.cpp)
+    target_sources(study_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_entries.cpp
+      ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_generated_text.cpp)
   endif()
   if(TARGET study_tests AND TARGET drumseg)
     add_dependencies(study_tests drumseg)

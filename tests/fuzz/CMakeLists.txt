@@ -11,13 +11,16 @@ list(APPEND FUZZ_READER_SOURCES ${FUZZ_FIGURE_SOURCES})
 file(GLOB FUZZ_ANALYSIS_STEP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/study/analysis_steps/*.cpp)
 list(APPEND FUZZ_READER_SOURCES ${FUZZ_ANALYSIS_STEP_SOURCES})
 list(APPEND FUZZ_READER_SOURCES ${PROJECT_SOURCE_DIR}/render/image_io.cpp)
-add_library(drumseg_fuzz_readers STATIC ${FUZZ_READER_SOURCES} fuzz_entries.cpp)
+# The writers of generated text from names (fuzz_generated_text.h): CSV cells, photo_summary rows.
+list(APPEND FUZZ_READER_SOURCES ${PROJECT_SOURCE_DIR}/study/analysis/csv.cpp
+  ${PROJECT_SOURCE_DIR}/study/imaging/photo_summary.cpp)
+add_library(drumseg_fuzz_readers STATIC ${FUZZ_READER_SOURCES} fuzz_entries.cpp fuzz_generated_text.cpp)
 target_include_directories(drumseg_fuzz_readers PUBLIC ${PROJECT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(drumseg_fuzz_readers PRIVATE DRUMSEG_VERSION="${PROJECT_VERSION}")
 target_link_libraries(drumseg_fuzz_readers PUBLIC drumseg_engine yaml-cpp ${HDF5_LIBRARIES}
   PNG::PNG JPEG::JPEG ${VTK_LIBRARIES} Eigen3::Eigen OpenMP::OpenMP_CXX)
 
-set(DRUMSEG_FUZZ_TARGETS fuzz_yaml fuzz_png fuzz_jpeg fuzz_runh5 fuzz_checkpoint)
+set(DRUMSEG_FUZZ_TARGETS fuzz_yaml fuzz_png fuzz_jpeg fuzz_runh5 fuzz_checkpoint fuzz_study_mk fuzz_photo_summary)
 foreach(t ${DRUMSEG_FUZZ_TARGETS})
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE drumseg_fuzz_readers)

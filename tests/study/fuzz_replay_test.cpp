@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "tests/fuzz/fuzz_entries.h"
+#include "tests/fuzz/fuzz_generated_text.h"
 
 namespace drumseg::fuzz {
 namespace {
@@ -24,7 +25,9 @@ using Entry = Outcome (*)(const std::uint8_t*, std::size_t);
 const std::map<std::string, Entry>& entries() {
   static const std::map<std::string, Entry> e = {{"fuzz_yaml", studyYaml},   {"fuzz_png", image},
                                                  {"fuzz_jpeg", image},       {"fuzz_runh5", runH5},
-                                                 {"fuzz_checkpoint", checkpoint}};
+                                                 {"fuzz_checkpoint", checkpoint},
+                                                 {"fuzz_study_mk", studyMkText},
+                                                 {"fuzz_photo_summary", photoSummaryCsv}};
   return e;
 }
 
@@ -75,7 +78,8 @@ TEST(FuzzReplay, GeneratedGoodSeedsAreAccepted) {
       {"fuzz_runh5", "tiny_run.h5"},      {"fuzz_png", "rgb_8x6.png"},
       {"fuzz_png", "rgba_4x4.png"},       {"fuzz_png", "gray_8x6.png"},
       {"fuzz_png", "gray_alpha_5x3.png"}, {"fuzz_jpeg", "rgb_16x8.jpg"},
-      {"fuzz_jpeg", "gray_8x8.jpg"}};
+      {"fuzz_jpeg", "gray_8x8.jpg"},     {"fuzz_study_mk", "dollar_touch_out"},
+      {"fuzz_study_mk", "newline_shell_study_file"}, {"fuzz_photo_summary", "comma_newline_formula"}};
   for (const auto& [target, name] : good) {
     const Outcome o = replay(target, kFuzzDir / "corpus" / target / name);
     EXPECT_EQ(o.verdict, Verdict::Accepted) << target << "/" << name << ": " << o.message;
@@ -93,6 +97,20 @@ TEST(FuzzReplay, CraftedBadSeedsAreRefusedWithMessages) {
   EXPECT_EQ(magic.message, "checkpoint: not a drumseg engine checkpoint");
   const Outcome cut = replay("fuzz_checkpoint", kFuzzDir / "corpus" / "fuzz_checkpoint" / "bad_truncated.ckpt");
   EXPECT_EQ(cut.message, "checkpoint: truncated");
+  const Outcome control = replay("fuzz_study_mk", kFuzzDir / "corpus" / "fuzz_study_mk" / "control_in_command");
+  EXPECT_EQ(control.verdict, Verdict::Rejected);
+  EXPECT_NE(control.message.find("it holds the control character \\x01"), std::string::npos) << control.message;
+}
+
+// The issue's injection strings pass the generated-text entries' invariants (a writer that left
+// a name raw would throw std::logic_error there: a finding, not a pass).
+TEST(FuzzReplay, GeneratedTextEntriesTakeTheIssuesInjectionStrings) {
+  const std::string newline = "n\n$(shell touch PWNED5).yaml";
+  const Outcome o = studyMkText(reinterpret_cast<const std::uint8_t*>(newline.data()), newline.size());
+  EXPECT_EQ(o.verdict, Verdict::Accepted);
+  const std::string names = std::string("=1+1\0a,b\0c\nd", 14);
+  EXPECT_EQ(photoSummaryCsv(reinterpret_cast<const std::uint8_t*>(names.data()), names.size()).verdict,
+            Verdict::Accepted);
 }
 
 }  // namespace
