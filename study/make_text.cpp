@@ -71,6 +71,10 @@ std::string makeFolderGuard() {
                      "# recipe (drumseg plan refuses such a name; see study/make_text.h).\n"
                      "DRUMSEG_COMMA := ,\n"
                      "DRUMSEG_UNSAFE := ") + strip + "\n" +
+         "ifneq ($(words $(SELF)),1)\n"
+         "$(error study.mk: its path, read from $(CURDIR), holds a space or a tab (make splits names there); "
+         "allowed: " + kSafePathCharacters + "; rename the folder)\n"
+         "endif\n"
          "ifneq ($(DRUMSEG_UNSAFE),)\n"
          "$(error study.mk: the folder $(D) holds characters make cannot quote ($(DRUMSEG_UNSAFE)); allowed: " +
          kSafePathCharacters + "; rename the folder)\n"

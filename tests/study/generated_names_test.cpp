@@ -110,6 +110,14 @@ TEST(GeneratedNames, StudyMkInARenamedFolderStopsBeforeAnyRecipe) {
     EXPECT_FALSE(fs::exists(d.path() / "PWNED")) << c.folder;
     fs::rename(d.path() / c.folder, d.path() / "moved");
   }
+  // Run from a folder whose own name holds a space, with a relative -f: refused too.
+  fs::create_directories(d.path() / "my cwd");
+  fs::rename(d.path() / "moved", d.path() / "my cwd" / "moved");
+  const Shell cwd = make(d.path() / "my cwd", "moved/study.mk", "all");
+  EXPECT_NE(cwd.rc, 0) << cwd.out;
+  EXPECT_NE(cwd.out.find("study.mk: its path, read from " + (d.path() / "my cwd").string() + ", holds a space or a tab"),
+            std::string::npos) << cwd.out;
+  fs::rename(d.path() / "my cwd" / "moved", d.path() / "moved");
   // Back under a safe name it runs (the stand-in drumseg is /bin/echo).
   const Shell s = make(d.path(), "moved/study.mk", "beds");
   EXPECT_EQ(s.rc, 0) << s.out;
