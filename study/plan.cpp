@@ -91,7 +91,9 @@ std::string standaloneStudyText(const StudySpec& st, const std::string& studyPat
   YAML::Emitter out;
   out << all;
   std::string from;
-  for (auto f = chain.rbegin(); f != chain.rend(); ++f) from += (from.empty() ? "" : ", which extends ") + f->string();
+  // (a file name may hold a newline: shown as ? so that it stays inside the YAML comment)
+  for (auto f = chain.rbegin(); f != chain.rend(); ++f)
+    from += (from.empty() ? "" : ", which extends ") + makeComment(f->string());
   return "# The study of this folder, written by `drumseg plan` from " + from +
          ",\n# resolved into one file, so that a copy of the folder runs on its own.\n" + out.c_str() + "\n";
 }

@@ -140,6 +140,22 @@ TEST(GeneratedNames, StudyFileNameReachesOnlyAComment) {
   EXPECT_EQ(makeComment("a\r\nb\x7f\\"), "a??b??");
 }
 
+// The same name in the comment atop the folder's own study.yaml (written when the study
+// `extends` another file): a newline there made the rest of the name YAML of the copy.
+TEST(GeneratedNames, StudyFileNameStaysInTheCopysComment) {
+  ScratchDir d("names_study_copy");
+  writeText(d.file("base.yaml"), kTiny);
+  const std::string child = d.file("x\nrun: {revolutions: 9}\n.yaml");
+  writeText(child, "extends: base.yaml\nfill: {seed: 4}\n");
+  const PlanResult p = planTiny(child, d.path() / "o");
+  const std::string copy = readText((p.outDir / "study.yaml").string());
+  EXPECT_EQ(copy.rfind("# The study of this folder, written by `drumseg plan` from " + d.path().string() +
+                           "/x?run: {revolutions: 9}?.yaml, which extends " + d.path().string() + "/base.yaml,\n",
+                       0),
+            0u) << copy;
+  EXPECT_EQ(loadStudy((p.outDir / "study.yaml").string()).runs[0].id, p.study.runs[0].id);
+}
+
 // The drumseg command's path is one shell word in study.mk, whatever it holds, and a $ in it
 // is not a make variable.
 TEST(GeneratedNames, DrumsegPathWithSpaceQuoteAndDollarIsOneWord) {
