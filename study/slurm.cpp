@@ -180,6 +180,7 @@ std::string finalStateFromLog(const std::string& logText) {
   if (has(" CANCELLED AT ")) return "CANCELLED";
   if (has("oom-kill") || has("Exceeded job memory limit")) return "OUT_OF_MEMORY";
   if (has(": FAILED: ")) return "FAILED";
+  if (has(": done, ") || has(": already complete (")) return "COMPLETED";  // drumseg run's last line
   return "";
 }
 

@@ -76,7 +76,8 @@ std::map<std::string, std::string> parseSacct(const std::string& text);
 // The final state a job's log tells, for a cluster without accounting: slurmstepd's "*** JOB
 // 12 ON n1 CANCELLED AT ... DUE TO TIME LIMIT ***" -> TIMEOUT, "... DUE TO PREEMPTION" ->
 // PREEMPTED, other "CANCELLED AT" -> CANCELLED, "oom-kill" or "Exceeded job memory limit" ->
-// OUT_OF_MEMORY, drumseg's "FAILED:" line -> FAILED; "" when the log tells none.
+// OUT_OF_MEMORY, drumseg's "FAILED:" line -> FAILED, its "done," line -> COMPLETED; "" when
+// the log tells none.
 std::string finalStateFromLog(const std::string& logText);
 
 struct LedgerEntry {

@@ -124,6 +124,11 @@ grep -q "stopped by SIGTERM" "$firstDir/log.txt" || fail "no checkpoint on SIGTE
 wait_queue_empty 900  # the other runs finish; the figures job is cancelled (its dependency failed)
 [ ! -f "$out/figures/.done" ] || fail "figures made although a run was cancelled"
 "$drumseg" status "$study" --out "$out" | tee "$work/status1.txt"
+# No accounting here: the cancelled task's final state comes from its job log (issue 31).
+grep -q "Slurm job ${array}_0 left the queue: CANCELLED (its log " "$work/status1.txt" ||
+  fail "status does not show the cancelled task's final state: $(cat "$work/status1.txt")"
+grep -q "Slurm job ${array}_1 left the queue: COMPLETED (its log " "$work/status1.txt" ||
+  fail "status does not show a finished task's final state: $(cat "$work/status1.txt")"
 
 "$drumseg" submit "$study" --slurm --out "$out" --max-parallel 1 | tee "$work/submit2.txt"
 grep -q "3 runs done, 0 already queued, 1 submitted" "$work/submit2.txt" || fail "resubmission: $(cat "$work/submit2.txt")"

@@ -124,7 +124,8 @@ TEST(Slurm, FinalStatesAreReadFromSacctAndFromTheJobLog) {
   EXPECT_EQ(sl::finalStateFromLog("slurmstepd: error: Detected 1 oom-kill event(s) in StepId=17.batch\n"),
             "OUT_OF_MEMORY");
   EXPECT_EQ(sl::finalStateFromLog("2026-12-22T03:00:00Z  run r: FAILED: particle 3 left the drum\n"), "FAILED");
-  EXPECT_EQ(sl::finalStateFromLog("run r: done, 31 frames\n"), "");
+  EXPECT_EQ(sl::finalStateFromLog("2026-12-22T03:00:00Z  run r: done, 31 frames in /o/runs/r/run.h5\n"), "COMPLETED");
+  EXPECT_EQ(sl::finalStateFromLog("2026-12-22T03:00:00Z  run r: resuming from checkpoint\n"), "");
 }
 
 // A study folder planned for real, with stand-in sbatch / squeue that log their arguments.
