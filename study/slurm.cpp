@@ -1,5 +1,7 @@
 #include "study/slurm.h"
 
+#include "study/make_text.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -64,7 +66,7 @@ std::string header(const ScriptPaths& p, const std::string& what) {
 
 std::string makeCommand(const ScriptPaths& p, const std::string& target, int cpus) {
   return "make --no-print-directory -j" + std::to_string(cpus) + " -f " + shellWord((p.outDir / "study.mk").string()) +
-         " DRUMSEG=" + shellWord(p.drumseg.string()) + " " + target + "\n";
+         " " + shellWord("DRUMSEG=" + makeValue(shellWord(p.drumseg.string()))) + " " + target + "\n";
 }
 
 }  // namespace
@@ -156,6 +158,30 @@ std::map<std::string, std::string> parseSqueue(const std::string& text) {
     }
   }
   return jobs;
+}
+
+std::map<std::string, std::string> parseSacct(const std::string& text) {
+  std::map<std::string, std::string> jobs;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    const auto bar = line.find('|');
+    if (bar == std::string::npos || bar == 0) continue;
+    std::istringstream state(line.substr(bar + 1));
+    std::string word;
+    if (state >> word) jobs[line.substr(0, bar)] = word;
+  }
+  return jobs;
+}
+
+std::string finalStateFromLog(const std::string& logText) {
+  const auto has = [&](const char* s) { return logText.find(s) != std::string::npos; };
+  if (has("DUE TO TIME LIMIT")) return "TIMEOUT";
+  if (has("DUE TO PREEMPTION")) return "PREEMPTED";
+  if (has(" CANCELLED AT ")) return "CANCELLED";
+  if (has("oom-kill") || has("Exceeded job memory limit")) return "OUT_OF_MEMORY";
+  if (has(": FAILED: ")) return "FAILED";
+  if (has(": done, ") || has(": already complete (")) return "COMPLETED";  // drumseg run's last line
+  return "";
 }
 
 bool isActiveState(const std::string& state) {
