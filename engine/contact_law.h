@@ -112,9 +112,6 @@ struct ContactForce {
   double mx, my, mz;     // kCouple: the couple on the particle (N m), e.g. rolling resistance
 };
 
-// The history of a tangential spring alone: 3 values that flip when i and j swap.
-inline constexpr std::array<double, 3> kTangentialSwap = {-1.0, -1.0, -1.0};
-
 template <class L>
 concept ContactLaw = requires(const SimParams& p, const typename L::Coefficients& c, const ContactPoint& pt,
                               typename L::History& h, ContactForce& f, double x, double* store) {
@@ -208,23 +205,38 @@ inline void cappedSpring(Spring& h, double nx, double ny, double nz, double vtx,
   fzOut = ftz;
 }
 
-// The tangential spring of a contact (paper eqs. 4-6): cappedSpring on the tangential
-// relative velocity with the Coulomb limit mu |F_n|.
-template <bool Branchless>
-inline void coulombSpring(Spring& h, const ContactPoint& p, double kt, double etaT, double muFn,
-                          ContactForce& f) {
-  cappedSpring<Branchless>(h, p.nx, p.ny, p.nz, p.vtx, p.vty, p.vtz, p.dt, kt, etaT, muFn, f.tx, f.ty, f.tz);
-}
+// The sub-models the base laws (linear_law.h, hertz_mindlin_law.h) are composed of; each law
+// gives them its stiffness and damping (which Table 1 ties to the pair's effective mass).
+//
+// Normal: a spring-dashpot without attraction, F_n = max(0, kn delta - eta_n v_n) (paper eq. 3;
+// Hertz's kn depends on delta). No history.
+struct SpringDashpotNormal {
+  static double force(double kn, double etaN, const ContactPoint& p) {
+    const double fn = kn * p.delta - etaN * p.vn;
+    return fn < 0.0 ? 0.0 : fn;
+  }
+};
 
-// A spring-dashpot normal force without attraction, F_n = max(0, kn delta - eta_n v_n) (paper
-// eq. 3; Hertz's kn depends on delta), and the Coulomb spring above for the tangential part.
+// Tangential (paper eqs. 4-6): cappedSpring on the tangential relative velocity with the
+// Coulomb limit mu |F_n|. Its history is the spring, which flips when i and j swap (it is
+// i's spring relative to j, and n flips with it).
+struct CoulombTangential {
+  using History = Spring;
+  static constexpr int kHistoryWidth = 3;
+  static constexpr std::array<double, 3> kHistorySwap = {-1.0, -1.0, -1.0};
+  template <bool Branchless>
+  static void force(Spring& h, const ContactPoint& p, double kt, double etaT, double muFn, ContactForce& f) {
+    f.kt = kt;
+    cappedSpring<Branchless>(h, p.nx, p.ny, p.nz, p.vtx, p.vty, p.vtz, p.dt, kt, etaT, muFn, f.tx, f.ty, f.tz);
+  }
+};
+
+// Both: the normal force, then the tangential one limited by it.
 template <bool Branchless>
 inline void springDashpotSlider(double kn, double kt, double etaN, double etaT, const ContactPoint& p,
                                 Spring& h, ContactForce& f) {
-  const double fn = kn * p.delta - etaN * p.vn;
-  f.normal = fn < 0.0 ? 0.0 : fn;
-  f.kt = kt;
-  coulombSpring<Branchless>(h, p, kt, etaT, p.mu * f.normal, f);
+  f.normal = SpringDashpotNormal::force(kn, etaN, p);
+  CoulombTangential::force<Branchless>(h, p, kt, etaT, p.mu * f.normal, f);
 }
 
 }  // namespace contact

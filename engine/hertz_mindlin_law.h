@@ -66,10 +66,12 @@ inline double mindlinEffectiveShearModulus(double youngs_Pa, double poisson) {
 
 struct HertzMindlinLaw {
   static constexpr const char* kName = "hertz_mindlin";
-  // History: the tangential spring; no couple.
-  using History = Spring;
-  static constexpr int kHistoryWidth = 3;
-  static constexpr std::array<double, 3> kHistorySwap = kTangentialSwap;
+  // Normal and damping: SpringDashpotNormal with Hertz's kn and eta_n; tangential: the Coulomb
+  // spring with Mindlin's S_t (its history); no couple.
+  using Tangential = contact::CoulombTangential;
+  using History = Tangential::History;
+  static constexpr int kHistoryWidth = Tangential::kHistoryWidth;
+  static constexpr std::array<double, 3> kHistorySwap = Tangential::kHistorySwap;
   static constexpr bool kCouple = false;
   static constexpr double kTimeStepShare = 0.1;  // of the smaller of T_R and t_H
 

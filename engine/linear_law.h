@@ -36,10 +36,12 @@ inline double stiffnessForPeriod(double mass_kg, double period_s, double restitu
 // What both stiffness modes share: the name, the checks, the periods, the fingerprint.
 struct LinearLawParams {
   static constexpr const char* kName = "linear";
-  // History: the tangential spring; no couple (no rolling resistance, paper eq. 7).
-  using History = Spring;
-  static constexpr int kHistoryWidth = 3;
-  static constexpr std::array<double, 3> kHistorySwap = kTangentialSwap;
+  // Normal and damping: SpringDashpotNormal with this law's kn and eta_n; tangential: the Coulomb
+  // spring (its history); no couple (no rolling resistance, paper eq. 7).
+  using Tangential = contact::CoulombTangential;
+  using History = Tangential::History;
+  static constexpr int kHistoryWidth = Tangential::kHistoryWidth;
+  static constexpr std::array<double, 3> kHistorySwap = Tangential::kHistorySwap;
   static constexpr bool kCouple = false;
   // The time step may not exceed this share of the smallest collision period (the paper's
   // rule, after Ting & Corkum).
