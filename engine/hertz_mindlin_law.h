@@ -62,12 +62,27 @@ inline double mindlinEffectiveShearModulus(double youngs_Pa, double poisson) {
   return youngs_Pa / (4.0 * (2.0 - poisson) * (1.0 + poisson));
 }
 
+// The damping sub-model of Hertz-Mindlin (Tsuji et al. 1992 as LIGGGHTS writes it):
+// eta = factor sqrt(S m*) for a contact stiffness S (normal S_n, tangential S_t),
+// factor = -2 sqrt(5/6) beta, beta = ln e / sqrt(ln^2 e + pi^2).
+struct TsujiHertzDamping {
+  struct Coefficients {
+    double factor = 0;  // >= 0
+  };
+  static Coefficients coefficients(double restitution) {
+    const double l = std::log(restitution);
+    const double beta = l / std::sqrt(l * l + std::numbers::pi * std::numbers::pi);
+    return {-2.0 * std::sqrt(5.0 / 6.0) * beta};
+  }
+  static double eta(const Coefficients& c, double stiffness, double mEff) { return c.factor * std::sqrt(stiffness * mEff); }
+};
+
 }  // namespace contact
 
 struct HertzMindlinLaw {
   static constexpr const char* kName = "hertz_mindlin";
-  // Normal and damping: SpringDashpotNormal with Hertz's kn and eta_n; tangential: the Coulomb
-  // spring with Mindlin's S_t (its history); no couple.
+  // Normal: SpringDashpotNormal with Hertz's kn; damping: TsujiHertzDamping; tangential: the
+  // Coulomb spring with Mindlin's S_t (its history); no couple.
   using Tangential = contact::CoulombTangential;
   using History = Tangential::History;
   static constexpr int kHistoryWidth = Tangential::kHistoryWidth;
@@ -75,17 +90,16 @@ struct HertzMindlinLaw {
   static constexpr bool kCouple = false;
   static constexpr double kTimeStepShare = 0.1;  // of the smaller of T_R and t_H
 
+  using Damping = contact::TsujiHertzDamping;
   struct Coefficients {
     double eStar = 0, gStar = 0;  // Pa
-    double damping = 0;           // -2 sqrt(5/6) beta >= 0
+    Damping::Coefficients damping;
   };
 
   static Coefficients coefficients(const SimParams& p) {
-    const double e = p.material.restitution, l = std::log(e);
-    const double beta = l / std::sqrt(l * l + std::numbers::pi * std::numbers::pi);
     return {contact::hertzEffectiveModulus(p.contact.youngsModulus_Pa, p.contact.poissonRatio),
             contact::mindlinEffectiveShearModulus(p.contact.youngsModulus_Pa, p.contact.poissonRatio),
-            -2.0 * std::sqrt(5.0 / 6.0) * beta};
+            Damping::coefficients(p.material.restitution)};
   }
   static void validate(const SimParams& p);
   static CollisionPeriods periods(const SimParams& p);
@@ -103,7 +117,7 @@ struct HertzMindlinLaw {
     const double root = std::sqrt(rEff * p.delta);
     const double kn = 4.0 / 3.0 * c.eStar * root;
     const double sn = 2.0 * c.eStar * root, st = 8.0 * c.gStar * root;
-    const double etaN = c.damping * std::sqrt(sn * mEff), etaT = c.damping * std::sqrt(st * mEff);
+    const double etaN = Damping::eta(c.damping, sn, mEff), etaT = Damping::eta(c.damping, st, mEff);
     contact::springDashpotSlider<Branchless>(kn, st, etaN, etaT, p, h, f);
   }
   static void pair(const Coefficients& c, double mEff, double ri, double rj, const ContactPoint& p, Spring& s,

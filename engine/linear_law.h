@@ -31,12 +31,30 @@ inline double stiffnessForPeriod(double mass_kg, double period_s, double restitu
   return mass_kg * (std::numbers::pi * std::numbers::pi + l * l) / (period_s * period_s);
 }
 
+// The damping sub-model of the linear law, from the restitution (paper Table 1):
+// eta = 2 zeta sqrt(m k), zeta = ln(1/e) / sqrt(pi^2 + ln^2(1/e)), with m = m* and kn for the
+// normal part, (2/7) m* and kt for the tangential one. Held as eta = coefficient * term: with a
+// fixed stiffness term = sqrt(m*) and the coefficients 2 zeta sqrt(k); with a per-pair
+// stiffness k = (k per unit mass) m*, term = m* and the coefficients 2 zeta sqrt(k per unit mass).
+struct RestitutionDamping {
+  struct Coefficients {
+    double normal = 0, tangential = 0;
+  };
+  // kn, kt in N/m (fixed) or N/m per kg (per pair).
+  static Coefficients coefficients(double restitution, double kn, double kt) {
+    const double zeta = dampingRatio(restitution);
+    return {2.0 * zeta * std::sqrt(kn), 2.0 * zeta * std::sqrt(kt * 2.0 / 7.0)};
+  }
+  static double normal(const Coefficients& c, double term) { return c.normal * term; }
+  static double tangential(const Coefficients& c, double term) { return c.tangential * term; }
+};
+
 }  // namespace contact
 
 // What both stiffness modes share: the name, the checks, the periods, the fingerprint.
 struct LinearLawParams {
   static constexpr const char* kName = "linear";
-  // Normal and damping: SpringDashpotNormal with this law's kn and eta_n; tangential: the Coulomb
+  // Normal: SpringDashpotNormal with kn; damping: RestitutionDamping; tangential: the Coulomb
   // spring (its history); no couple (no rolling resistance, paper eq. 7).
   using Tangential = contact::CoulombTangential;
   using History = Tangential::History;
@@ -55,26 +73,25 @@ struct LinearLawParams {
 
 template <bool PerPairStiffness>
 struct LinearLaw : LinearLawParams {
+  using Damping = contact::RestitutionDamping;
   struct Coefficients {
-    double kn = 0, kt = 0;                // fixed stiffness (N/m)
-    double etaNCoef = 0, etaTCoef = 0;    // fixed stiffness: eta = coef sqrt(m)
-    double ktOverKn = 0;                  // per pair
-    double knPerMass = 0;                 // per pair: kn = knPerMass m
-    double etaNPerMass = 0, etaTPerMass = 0;  // per pair: eta = perMass m
+    double kn = 0, kt = 0;     // fixed stiffness (N/m)
+    double ktOverKn = 0;       // per pair
+    double knPerMass = 0;      // per pair: kn = knPerMass m
+    Damping::Coefficients damping;  // of the stiffness mode (term sqrt(m) or m)
   };
 
   static Coefficients coefficients(const SimParams& p) {
-    const double e = p.material.restitution, zeta = contact::dampingRatio(e);
+    const double e = p.material.restitution;
     Coefficients c;
     c.kn = p.contact.kn_Npm;
     c.kt = p.contact.kt_Npm;
-    c.etaNCoef = 2.0 * zeta * std::sqrt(p.contact.kn_Npm);
-    c.etaTCoef = 2.0 * zeta * std::sqrt(p.contact.kt_Npm * 2.0 / 7.0);
     c.ktOverKn = p.contact.ktOverKn;
     if constexpr (PerPairStiffness) {
       c.knPerMass = contact::stiffnessForPeriod(1.0, p.contact.collisionTime_s, e);
-      c.etaNPerMass = 2.0 * zeta * std::sqrt(c.knPerMass);
-      c.etaTPerMass = 2.0 * zeta * std::sqrt(p.contact.ktOverKn * c.knPerMass * 2.0 / 7.0);
+      c.damping = Damping::coefficients(e, c.knPerMass, p.contact.ktOverKn * c.knPerMass);
+    } else {
+      c.damping = Damping::coefficients(e, p.contact.kn_Npm, p.contact.kt_Npm);
     }
     return c;
   }
@@ -91,18 +108,16 @@ struct LinearLaw : LinearLawParams {
   // term: pairTerm for a pair, the same of the particle mass m for a wall (m* = m).
   template <bool Branchless>
   static void springDashpot(const Coefficients& c, double term, const ContactPoint& p, Spring& h, ContactForce& f) {
-    double kn, kt, etaN, etaT;
+    double kn, kt;
     if constexpr (PerPairStiffness) {
       kn = c.knPerMass * term;
       kt = c.ktOverKn * kn;
-      etaN = c.etaNPerMass * term;
-      etaT = c.etaTPerMass * term;
     } else {
       kn = c.kn;
       kt = c.kt;
-      etaN = c.etaNCoef * term;  // Table 1, m = mi mj / (mi + mj)
-      etaT = c.etaTCoef * term;  // Table 1, m = (2/7) mi mj / (mi + mj)
     }
+    const double etaN = Damping::normal(c.damping, term);      // Table 1, m = mi mj / (mi + mj)
+    const double etaT = Damping::tangential(c.damping, term);  // Table 1, m = (2/7) mi mj / (mi + mj)
     contact::springDashpotSlider<Branchless>(kn, kt, etaN, etaT, p, h, f);
   }
   static void pair(const Coefficients& c, double term, double, double, const ContactPoint& p, Spring& s,
