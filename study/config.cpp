@@ -27,6 +27,7 @@
 #include "engine/numerics_version.h"
 #include "study/analysis/mixing.h"
 #include "study/hash.h"
+#include "study/study_limits.h"
 
 namespace drumseg::study {
 namespace fs = std::filesystem;
@@ -143,16 +144,17 @@ const std::vector<KeyDef>& schema() {
     k.push_back(number("drum.froude_reference_radius_m", 0, true, 10, false, R, "",
                        "radius of the drum whose Froude numbers drum.paper_rpm reproduces (paper: 0.1)",
                        [](RunSpec& r) -> double& { return r.froudeReferenceRadius_m; }));
-    k.push_back(number("beads.big.d_min_m", 0, true, 0.1, false, B, "big.dMin_m",
+    k.push_back(number("beads.big.d_min_m", 1e-6, false, 0.1, false, B, "big.dMin_m",
                        "big bead diameter, lower bound (uniform)", [](RunSpec& r) -> double& { return r.sim.big.dMin_m; }));
-    k.push_back(number("beads.big.d_max_m", 0, true, 0.1, false, B, "big.dMax_m",
+    k.push_back(number("beads.big.d_max_m", 1e-6, false, 0.1, false, B, "big.dMax_m",
                        "big bead diameter, upper bound", [](RunSpec& r) -> double& { return r.sim.big.dMax_m; }));
-    k.push_back(number("beads.small.d_min_m", 0, true, 0.1, false, B, "small.dMin_m",
+    k.push_back(number("beads.small.d_min_m", 1e-6, false, 0.1, false, B, "small.dMin_m",
                        "small bead diameter, lower bound", [](RunSpec& r) -> double& { return r.sim.small.dMin_m; }));
-    k.push_back(number("beads.small.d_max_m", 0, true, 0.1, false, B, "small.dMax_m",
+    k.push_back(number("beads.small.d_max_m", 1e-6, false, 0.1, false, B, "small.dMax_m",
                        "small bead diameter, upper bound", [](RunSpec& r) -> double& { return r.sim.small.dMax_m; }));
-    k.push_back(number("material.density_kgpm3", 0, true, 1e5, false, B, "material.density_kgpm3",
-                       "bead density", [](RunSpec& r) -> double& { return r.sim.material.density_kgpm3; }));
+    k.push_back(number("material.density_kgpm3", 1, false, 1e5, false, B, "material.density_kgpm3",
+                       "bead density (solids lie between about 10 and 23000; far lighter beads have "
+                       "collision periods too short for any time step)", [](RunSpec& r) -> double& { return r.sim.material.density_kgpm3; }));
     k.push_back(number("material.restitution", 0, true, 1, false, B, "material.restitution",
                        "coefficient of restitution, every pair and wall", [](RunSpec& r) -> double& { return r.sim.material.restitution; }));
     k.push_back(number("material.friction_particle", 0, false, 10, false, B, "material.muParticle",
@@ -190,8 +192,8 @@ const std::vector<KeyDef>& schema() {
                        "time step (paper: 2e-5)", [](RunSpec& r) -> double& { return r.sim.integration.dt_s; }));
     k.push_back(number("integration.gravity_mps2", 0, false, 100, false, B, "integration.gravity_mps2",
                        "gravity along -y", [](RunSpec& r) -> double& { return r.sim.integration.gravity_mps2; }));
-    k.push_back(number("integration.skin_m", 0, false, 0.1, false, B, "integration.skin_m",
-                       "Verlet skin of the neighbour list", [](RunSpec& r) -> double& { return r.sim.integration.skin_m; }));
+    k.push_back(number("integration.skin_m", 0, true, 0.1, false, B, "integration.skin_m",
+                       "Verlet skin of the neighbour list (> 0: with none the list is rebuilt every step)", [](RunSpec& r) -> double& { return r.sim.integration.skin_m; }));
     k.push_back(number("integration.max_overlap_fraction", 0, true, 1, false, B,
                        "integration.maxOverlapFraction", "health: overlap / smaller radius that stops a run",
                        [](RunSpec& r) -> double& { return r.sim.integration.maxOverlapFraction; }));
@@ -603,9 +605,7 @@ int secondDocumentLine(const std::string& text) {
 YAML::Node loadYaml(const std::string& path) {
   if (!fs::exists(path)) throw StudyError(path + ": file not found");
   if (fs::is_directory(path)) throw StudyError(path + ": is a folder, expected a YAML file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw StudyError(path + ": cannot open for reading: " + std::strerror(errno));
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string text = readStudyFileText(path);  // a regular file of bounded size
   if (const int line = strayCommaLine(text)) {
     throw StudyError(path + ":" + std::to_string(line) + ": YAML syntax error: a line starting with ',' outside " +
                      "[ ] or { } (a list's values go inside its brackets; quote a text that starts with ',')");
@@ -860,6 +860,13 @@ RunSpec resolve(const std::map<std::string, Parsed>& values, FileKind kind, cons
   if (kind == FileKind::Bed) check.drum.rpm = 0.0;
   engineCheck([&] { check.validate(); });
   engineCheck([&] { r.fill.validate(); });
+  // Steps, frames and beads within study/study_limits.h (no hang, no overflow).
+  if (kind == FileKind::Bed || r.sim.drum.rpm > 0)
+    for (const LimitProblem& p : runLimitProblems(r, kind == FileKind::Bed)) {
+      const KeyDef* d = findKey(p.key);
+      const std::string shown = values.count(p.key) ? values.at(p.key).written : d->get(r);
+      pr.add(at(p.key).str() + ": key '" + p.key + "' = " + shown + ": " + p.why);
+    }
   return r;
 }
 
@@ -891,6 +898,26 @@ std::uint64_t replicateSeed(std::uint64_t baseSeed, int k) {
 void assignIds(RunSpec& r, const std::string& prefix, const std::string& bedPrefix) {
   r.id = (prefix.empty() ? std::string("run") : prefix) + "-" + runHash(r);
   r.bedId = (bedPrefix.empty() ? std::string("bed") : bedPrefix) + "-" + bedHash(r);
+}
+
+// The runs a study expands into (matrix points x replicates), counted before the matrix is
+// expanded and its values checked: 10^6 points would take minutes and gigabytes to expand.
+void requireRunCountWithinLimit(const Document& doc, const std::map<std::string, Parsed>& base) {
+  const auto rep = base.find("run.replicates");
+  const double replicates = rep == base.end() ? 1.0 : static_cast<double>(rep->second.value.integer);
+  double runs = replicates;
+  std::string product;
+  for (const auto& [key, entries] : doc.matrix) {
+    runs *= static_cast<double>(entries.size());
+    product.append(product.empty() ? "" : " x ").append(std::to_string(entries.size()));
+  }
+  if (runs <= kMaxRunsPerStudy) return;
+  char n[32];
+  std::snprintf(n, sizeof n, "%.6g", runs);
+  throw StudyError(doc.matrixLoc.str() + ": key 'matrix' = " + (product.empty() ? "(none)" : product) +
+                   " values" + (replicates > 1 ? " x " + formatNumber(replicates) + " replicates" : std::string()) +
+                   " = " + n + " runs; a study may hold at most " + formatNumber(kMaxRunsPerStudy) +
+                   " runs: sweep fewer values or split it into several studies");
 }
 
 }  // namespace
@@ -937,6 +964,7 @@ StudySpec loadStudy(const std::string& path) {
 
   std::map<std::string, Parsed> base;
   parseAll(doc.flat, base, pr);
+  requireRunCountWithinLimit(doc, base);
   std::vector<std::pair<std::string, std::vector<Parsed>>> matrix;
   for (const auto& [key, entries] : doc.matrix) {
     study.matrixKeys.push_back(key);
