@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstring>
 #include <stdexcept>
 
@@ -14,8 +15,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kCheckpointMagic = "DRUMSEGCKPT1";
+// Version 2: every journal record ends with its FNV-1a checksum. Version 1 (no checksums) is
+// refused by name (checkpointFormat), so its journal is never trusted.
+constexpr const char* kCheckpointMagic = "DRUMSEGCKPT2";
+constexpr const char* kOldCheckpointMagic = "DRUMSEGCKPT1";
 constexpr std::size_t kMagicBytes = 12;
+constexpr std::size_t kChecksumBytes = 8;
 
 struct JournalHeader {
   std::int64_t step;
@@ -88,7 +93,67 @@ bool decode(const std::string& s, Checkpoint& c) {
   return true;
 }
 
-std::size_t journalRecordBytes(std::size_t n) { return sizeof(JournalHeader) + 9 * n * sizeof(float); }
+int checkpointFormat(const std::string& bytes) {
+  if (bytes.compare(0, kMagicBytes, kCheckpointMagic) == 0) return 2;
+  if (bytes.compare(0, kMagicBytes, kOldCheckpointMagic) == 0) return 1;
+  return 0;
+}
+
+std::size_t journalRecordBytes(std::size_t n) { return sizeof(JournalHeader) + 9 * n * sizeof(float) + kChecksumBytes; }
+
+bool decodeJournalRecord(std::string_view bytes, std::size_t beads, FrameRecord& r) {
+  if (bytes.size() != journalRecordBytes(beads)) return false;
+  const std::size_t body = bytes.size() - kChecksumBytes;
+  std::uint64_t sum;
+  std::memcpy(&sum, bytes.data() + body, kChecksumBytes);
+  if (sum != fnv1a64(bytes.substr(0, body))) return false;
+  JournalHeader h;
+  std::memcpy(&h, bytes.data(), sizeof h);
+  r.step = h.step;
+  r.time_s = h.time_s;
+  r.drumAngle_rad = h.drumAngle_rad;
+  r.revolutions = h.revolutions;
+  r.kineticEnergy_J = h.kineticEnergy_J;
+  r.potentialEnergy_J = h.potentialEnergy_J;
+  // memcpy, not a cast: the floats need not be aligned in the buffer.
+  for (auto* v : {&r.position, &r.velocity, &r.angularVelocity}) v->resize(3 * beads);
+  const char* f = bytes.data() + sizeof h;
+  const std::size_t array = 3 * beads * sizeof(float);
+  std::memcpy(r.position.data(), f, array);
+  std::memcpy(r.velocity.data(), f + array, array);
+  std::memcpy(r.angularVelocity.data(), f + 2 * array, array);
+  return true;
+}
+
+namespace {
+
+// Reads record i into buf; false when the journal ends before it.
+bool readRecord(int fd, const fs::path& journal, std::size_t i, std::string& buf) {
+  const ssize_t got = ::pread(fd, buf.data(), buf.size(), static_cast<off_t>(i) * static_cast<off_t>(buf.size()));
+  if (got < 0) throw fileError("read", journal, errno);
+  return static_cast<std::size_t>(got) == buf.size();
+}
+
+std::string damagedFrameMessage(const fs::path& journal, std::size_t i, std::int64_t frames) {
+  return journal.string() + ": frame " + std::to_string(i) + " of " + std::to_string(frames) +
+         " is damaged (its checksum does not match its bytes)";
+}
+
+}  // namespace
+
+std::string firstDamagedFrame(const fs::path& journal, std::size_t beads, std::int64_t frames) {
+  const int fd = ::open(journal.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return "cannot read " + journal.string() + ": " + std::strerror(errno);
+  FdCloser closer{fd};
+  std::string buf(journalRecordBytes(beads), '\0');
+  FrameRecord r;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(frames); ++i) {
+    if (!readRecord(fd, journal, i, buf))
+      return journal.string() + ": frame " + std::to_string(i) + " of " + std::to_string(frames) + " is missing";
+    if (!decodeJournalRecord(buf, beads, r)) return damagedFrameMessage(journal, i, frames);
+  }
+  return "";
+}
 
 FrameJournal::FrameJournal(const fs::path& path, std::size_t beads, std::int64_t frames)
     : path_(path), beads_(beads), record_(journalRecordBytes(beads), '\0') {
@@ -114,6 +179,9 @@ void FrameJournal::append(const Simulation& sim, std::int64_t runStep, double dt
   for (const auto* array : {&state_.position, &state_.velocity, &state_.angularVelocity})
     for (std::size_t i = 0; i < beads_; ++i)
       for (int c = 0; c < 3; ++c) *f++ = static_cast<float>((*array)[i][c]);
+  const std::size_t body = record_.size() - kChecksumBytes;
+  const std::uint64_t sum = fnv1a64(std::string_view(record_.data(), body));
+  std::memcpy(record_.data() + body, &sum, kChecksumBytes);
   appendAll(fd_, record_.data(), record_.size(), path_);
 }
 
@@ -124,26 +192,13 @@ void journalToRunFile(const fs::path& journal, const fs::path& h5, const RunMeta
   const int fd = ::open(journal.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw fileError("read", journal, errno);
   FdCloser closer{fd};
-  const std::size_t bytes = journalRecordBytes(beads);
-  std::string buf(bytes, '\0');
+  std::string buf(journalRecordBytes(beads), '\0');
   writeRunFile(h5.string(), meta, prov, static_cast<std::size_t>(frames), [&](std::size_t i, FrameRecord& r) {
-    const ssize_t got = ::pread(fd, buf.data(), bytes, static_cast<off_t>(i) * static_cast<off_t>(bytes));
-    if (got < 0) throw fileError("read", journal, errno);
-    if (static_cast<std::size_t>(got) != bytes)
+    if (!readRecord(fd, journal, i, buf))
       throw std::runtime_error(journal.string() + ": fewer frames than expected (frame " + std::to_string(i) +
                                " of " + std::to_string(frames) + " is missing)");
-    JournalHeader h;
-    std::memcpy(&h, buf.data(), sizeof h);
-    r.step = h.step;
-    r.time_s = h.time_s;
-    r.drumAngle_rad = h.drumAngle_rad;
-    r.revolutions = h.revolutions;
-    r.kineticEnergy_J = h.kineticEnergy_J;
-    r.potentialEnergy_J = h.potentialEnergy_J;
-    const float* f = reinterpret_cast<const float*>(buf.data() + sizeof h);
-    r.position.assign(f, f + 3 * beads);
-    r.velocity.assign(f + 3 * beads, f + 6 * beads);
-    r.angularVelocity.assign(f + 6 * beads, f + 9 * beads);
+    if (!decodeJournalRecord(buf, beads, r))
+      throw std::runtime_error(damagedFrameMessage(journal, i, frames) + "; run.h5 not written");
   });
 }
 

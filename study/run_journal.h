@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/simulation.h"
@@ -22,13 +23,24 @@ struct Checkpoint {
   std::vector<std::uint8_t> state;
 };
 
-// checkpoint.bin: a magic, the fields, an FNV-1a checksum. decode() is false for anything else.
+// checkpoint.bin: a magic (DRUMSEGCKPT2), the fields, an FNV-1a checksum. decode() is false
+// for anything else, a version-1 checkpoint included.
 std::string encode(const Checkpoint& c);
 bool decode(const std::string& bytes, Checkpoint& c);
+// 2 for this format, 1 for a checkpoint of drumseg 0.x before the journal had checksums (its
+// journal cannot be checked, so the run starts again from its bed), 0 for anything else.
+int checkpointFormat(const std::string& bytes);
 
 // Bytes of one journal record of n beads: a header, then position, velocity and angular
-// velocity as float32 [n][3] each.
+// velocity as float32 [n][3] each, then the FNV-1a checksum of all that (8 bytes).
 std::size_t journalRecordBytes(std::size_t n);
+
+// One record of n beads into `r`; false unless it has the size and its checksum matches.
+bool decodeJournalRecord(std::string_view bytes, std::size_t beads, FrameRecord& r);
+
+// "" when the journal's first `frames` records are whole and match their checksums; else what
+// is wrong, naming the journal and the frame ("...: frame 3 of 5 is damaged (...)").
+std::string firstDamagedFrame(const std::filesystem::path& journal, std::size_t beads, std::int64_t frames);
 
 // frames.journal open for appending, cut back to `frames` records on opening (a kill may have
 // left more, or half a one). File errors name the journal and the system's reason.
@@ -52,7 +64,8 @@ class FrameJournal {
   std::string record_;
 };
 
-// Writes run.h5 (through its .tmp) from the journal's `frames` records of n beads.
+// Writes run.h5 (through its .tmp) from the journal's `frames` records of n beads; a missing or
+// damaged record throws std::runtime_error naming the journal and the frame.
 void journalToRunFile(const std::filesystem::path& journal, const std::filesystem::path& h5, const RunMeta& meta,
                       const Provenance& prov, std::int64_t frames, std::size_t beads);
 

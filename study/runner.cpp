@@ -350,9 +350,20 @@ bool usableCheckpoint(const RunContext& run, std::size_t beads, Checkpoint& c) {
 bool resumeFromCheckpoint(RunContext& run, Simulation& sim, std::size_t beads) {
   const std::string& id = run.spec.id;
   Checkpoint c;
+  if (checkpointFormat(readAll(run.paths.checkpoint)) == 1) {
+    run.log.line("run " + id + ": checkpoint " + run.paths.checkpoint.string() +
+                 " is of format 1 (drumseg before the journal had checksums): its frames cannot be checked; "
+                 "starting again from the bed");
+    return false;
+  }
   if (!usableCheckpoint(run, beads, c)) {
     run.log.line("run " + id + ": checkpoint " + run.paths.checkpoint.string() +
                  " is unusable (corrupt or its frames are missing); starting again from the bed");
+    return false;
+  }
+  // A flipped bit in a frame the checkpoint keeps would go into run.h5 unseen.
+  if (const std::string damage = firstDamagedFrame(run.paths.journal, beads, c.frames); !damage.empty()) {
+    run.log.line("run " + id + ": " + damage + "; starting again from the bed");
     return false;
   }
   try {
