@@ -1,4 +1,5 @@
 #include "study/run_file.h"
+#include "study/run_file_checks.h"
 
 #include "study/text_file.h"
 
@@ -196,7 +197,8 @@ RunFileReader::RunFileReader(const std::string& path) : impl_(std::make_unique<I
                           "particles/all/species", "parameters"})
     require(obj);
   m.meta.particleRadius_m = h5::readDoubles(f, "particles/all/radius");
-  m.meta.species = h5::readUInt8s(f, "particles/all/species");
+  checkBeadRadii(path, m.meta.particleRadius_m);
+  m.meta.species = speciesCodes(path, h5::readDoubles(f, "particles/all/species"));
   auto dims = h5::datasetDims(f, "particles/all/position/value");
   if (dims.size() != 3 || dims[2] != 3 || dims[1] != m.meta.particleRadius_m.size() ||
       m.meta.species.size() != m.meta.particleRadius_m.size())
@@ -206,6 +208,7 @@ RunFileReader::RunFileReader(const std::string& path) : impl_(std::make_unique<I
   if (m.times.size() != dims[0])
     throw h5::Error(path + ": /particles/all/position/time has " + std::to_string(m.times.size()) +
                     " entries for " + std::to_string(dims[0]) + " frames");
+  checkFrameTimes(path, m.times);
   if (h5::exists(f, "particles/all/position/step")) {
     m.steps = h5::readInt64s(f, "particles/all/position/step");
     if (m.steps.size() != dims[0])
@@ -267,7 +270,10 @@ RunFileReader::RunFileReader(const std::string& path) : impl_(std::make_unique<I
     m.prov.threads = intAttrOr0(pv.id(), "threads");
     r.threads = m.prov.threads;
   }
-  if (h5::exists(f, "observables/revolutions/value")) m.revolutions = observable("revolutions");
+  if (h5::exists(f, "observables/revolutions/value")) {
+    m.revolutions = observable("revolutions");
+    checkRevolutions(path, m.revolutions, m.times, r.rpm);
+  }
 }
 
 RunFileReader::~RunFileReader() = default;
@@ -292,6 +298,7 @@ void RunFileReader::readFrameFloats(std::size_t i, const std::string& what, std:
   const std::string ds = "particles/all/" + what + "/value";
   if (!h5::exists(impl_->file.id(), ds)) throw h5::Error(impl_->path + ": no dataset '/" + ds + "'");
   h5::readFrame(impl_->file.id(), ds, i, out);
+  checkFrameValues(impl_->path, what, i, out);
 }
 
 void RunFileReader::readFrame(std::size_t i, FrameState& out) const {

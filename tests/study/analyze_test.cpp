@@ -37,7 +37,7 @@ std::string writeRun(const ScratchDir& d, const std::vector<std::uint8_t>& speci
   const std::string path = d.file("run.h5");
   writeRunFile(path, m, p, 2, [](std::size_t i, FrameRecord& r) {
     r.step = static_cast<std::int64_t>(i) * 1000;
-    r.time_s = static_cast<double>(i) * 0.02;
+    r.time_s = static_cast<double>(i) * 3.75;  // half a revolution at 8 rpm
     r.revolutions = 0.5 * static_cast<double>(i);
     r.position = {-0.006f, -0.015f, 0, 0.006f, -0.015f, 0, -0.002f, -0.017f, 0, 0.002f, -0.017f, 0};
     r.velocity.assign(12, 0.0f);
@@ -59,7 +59,7 @@ std::string analyzeError(const std::string& runH5, const ScratchDir& d) {
 TEST(Analyze, UnknownSpeciesCodeIsRefused) {
   ScratchDir d("analyze_species");
   const std::string run = writeRun(d, {0, 0, 7, 1});
-  EXPECT_EQ(analyzeError(run, d), run + ": /particles/all/species[2] = 7, allowed 0 (big) or 1 (small)");
+  EXPECT_EQ(analyzeError(run, d), run + ": /particles/all/species[2] = 7: allowed 0 (big) or 1 (small), stored as integers");
 }
 
 TEST(Analyze, BedOfOneKindIsRefused) {

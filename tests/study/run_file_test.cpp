@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <cmath>
+#include <functional>
 #include <regex>
 
 #include "study/h5.h"
@@ -287,6 +289,113 @@ TEST(RunFile, ObservableOfAnotherLengthIsRefused) {
     FAIL() << "a drum_angle of 2 entries for 4 frames was accepted";
   } catch (const h5::Error& e) {
     EXPECT_EQ(std::string(e.what()), path + ": /observables/drum_angle/value has 2 entries for 4 frames");
+  }
+}
+
+// The fields the analysis trusts are checked on reading, each refused by its dataset and entry.
+// Was: NaN or backwards times, NaN / decreasing / 1e300 revolutions (the regime flipped), species
+// 0.7 or -255 read as big, 256 reported as 255, NaN velocities analysed.
+std::string errorWithDataset(const std::string& path, const char* name, const std::function<void(hid_t)>& write) {
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  EXPECT_GE(f, 0);
+  H5Ldelete(f, name, H5P_DEFAULT);
+  write(f);
+  H5Fclose(f);
+  return readerError(path);
+}
+
+TEST(RunFile, SpeciesMustBeStoredAsTheIntegersZeroOrOne) {
+  ScratchDir d("species");
+  const std::string path = d.file("run.h5");
+  const char* ds = "particles/all/species";
+  writeMinimalRun(path, 1, 2);
+  EXPECT_EQ(errorWithDataset(path, ds, [&](hid_t f) {
+              h5::Handle all = h5::openGroup(f, "particles/all");
+              h5::writeDoubles(all.id(), "species", std::vector<double>{0.0, 0.7});
+            }),
+            path + ": /particles/all/species[1] = 0.7: allowed 0 (big) or 1 (small), stored as integers");
+  for (std::int64_t code : {-255, 256}) {
+    writeMinimalRun(path, 1, 2);
+    EXPECT_EQ(errorWithDataset(path, ds, [&](hid_t f) {
+                h5::Handle all = h5::openGroup(f, "particles/all");
+                h5::writeInt64s(all.id(), "species", std::vector<std::int64_t>{code, 1});
+              }),
+              path + ": /particles/all/species[0] = " + std::to_string(code) +
+                  ": allowed 0 (big) or 1 (small), stored as integers");
+  }
+}
+
+TEST(RunFile, RadiiMustBeFiniteAndPositive) {
+  ScratchDir d("radii");
+  const std::string path = d.file("run.h5");
+  writeMinimalRun(path, 1, 2);
+  EXPECT_EQ(errorWithDataset(path, "particles/all/radius", [&](hid_t f) {
+              h5::Handle all = h5::openGroup(f, "particles/all");
+              h5::writeDoubles(all.id(), "radius", std::vector<double>{1e-3, -1e-3});
+            }),
+            path + ": /particles/all/radius[1] = -0.001: a bead radius must be finite and > 0 (m)");
+}
+
+TEST(RunFile, FrameTimesMustBeFiniteAndNeverDecrease) {
+  ScratchDir d("times");
+  const std::string path = d.file("run.h5");
+  const char* ds = "particles/all/position/time";
+  auto withTimes = [&](std::vector<double> t) {
+    writeMinimalRun(path, 3, 2);
+    return errorWithDataset(path, ds, [&](hid_t f) {
+      h5::Handle g = h5::openGroup(f, "particles/all/position");
+      h5::writeDoubles(g.id(), "time", t);
+    });
+  };
+  EXPECT_EQ(withTimes({0.0, std::nan(""), 2.0}),
+            path + ": /particles/all/position/time[1] = nan: frame times must be finite");
+  EXPECT_EQ(withTimes({0.0, 2.0, 1.0}), path + ": /particles/all/position/time[2] = 1 after 2: frame times must "
+                                               "never decrease from one frame to the next");
+}
+
+TEST(RunFile, RevolutionsMustBeFiniteMonotoneAndMatchTheTime) {
+  ScratchDir d("revs");
+  const std::string path = d.file("run.h5");
+  const char* ds = "observables/revolutions/value";
+  auto withRevolutions = [&](std::vector<double> v) {
+    writeRunFile(path, sampleMeta(), sampleProvenance(), kFrames, fillFrame);
+    return errorWithDataset(path, ds, [&](hid_t f) {
+      h5::Handle g = h5::openGroup(f, "observables/revolutions");
+      h5::writeDoubles(g.id(), "value", v);
+    });
+  };
+  std::vector<double> good(kFrames);
+  for (std::size_t i = 0; i < kFrames; ++i) good[i] = static_cast<double>(i) * 250 * 2e-5 * 17.5 / 60;
+  EXPECT_EQ(withRevolutions(good), "accepted");
+  auto bad = good;
+  bad[2] = std::nan("");
+  EXPECT_EQ(withRevolutions(bad), path + ": /observables/revolutions/value[2] = nan: revolutions must be finite");
+  bad = good;
+  bad[2] = 0;
+  EXPECT_EQ(withRevolutions(bad), path + ": /observables/revolutions/value[2] = 0 after 0.00145833333: revolutions "
+                                         "must never decrease from one frame to the next");
+  bad = good;
+  bad[3] = 1e300;
+  EXPECT_EQ(withRevolutions(bad), path + ": /observables/revolutions/value[3] = 1e+300: the frame's time 0.015 s at "
+                                         "17.5 rpm is 0.004375 revolutions");
+}
+
+TEST(RunFile, NonFiniteFrameValuesAreRefusedWhenRead) {
+  ScratchDir d("nanvel");
+  const std::string path = d.file("run.h5");
+  writeRunFile(path, sampleMeta(), sampleProvenance(), kFrames, [](std::size_t i, FrameRecord& r) {
+    fillFrame(i, r);
+    if (i == 2) r.velocity[3 * 4 + 1] = std::nanf("");
+  });
+  RunFileReader reader(path);
+  FrameState s;
+  reader.readFrame(1, s);
+  try {
+    reader.readFrame(2, s);
+    FAIL() << "a NaN velocity was read";
+  } catch (const h5::Error& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": /particles/all/velocity/value[2][4][1] = nan: must be finite (frame 2, "
+                                            "bead 4)");
   }
 }
 
