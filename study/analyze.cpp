@@ -4,7 +4,9 @@
 // each step computes one idea from the frames and writes and reads its part of analysis.h5.
 #include "study/analyze.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <stdexcept>
@@ -19,6 +21,7 @@ namespace fs = std::filesystem;
 namespace an = drumseg::analysis;
 using analysis_steps::AnalysisContext;
 using analysis_steps::fmt;
+using analysis_steps::shown;
 using analysis_steps::Frame;
 using analysis_steps::StepList;
 using analysis_steps::analysisSteps;
@@ -108,15 +111,39 @@ void writeAnalysis(const AnalysisContext& ctx, const StepList& steps, const RunA
 void logSummary(std::ostream& log, const RunAnalysis& out) {
   const an::RunSummary& s = out.summary;
   log << "analyze: M over " << out.gridOffsets << " grid offsets: bulk "
-      << fmt(s.weightedLaceyBulkGridMean) << " (spread " << fmt(s.weightedLaceyBulkGridSpread)
-      << "), surface " << fmt(s.weightedLaceySurfaceGridMean) << " (spread "
-      << fmt(s.weightedLaceySurfaceGridSpread) << ")\n";
-  log << "analyze: M bulk " << fmt(s.weightedLaceyBulk) << ", surface "
-      << fmt(s.weightedLaceySurface) << ", repose " << fmt(s.reposeAngle_deg) << " deg, core "
-      << fmt(s.radialSegregation) << ", petals " << s.petals << ", " << s.regime << " (airborne "
-      << fmt(s.airborneFraction) << ", rest " << fmt(s.restFraction) << ", bend "
-      << fmt(s.surfaceBend_deg) << " deg, carried " << fmt(s.carriedFraction) << "; Fr "
-      << fmt(s.froude) << "), " << std::fixed << std::setprecision(2) << out.seconds << " s\n";
+      << shown(s.weightedLaceyBulkGridMean) << " (spread " << shown(s.weightedLaceyBulkGridSpread)
+      << "), surface " << shown(s.weightedLaceySurfaceGridMean) << " (spread "
+      << shown(s.weightedLaceySurfaceGridSpread) << ")\n";
+  log << "analyze: M bulk " << shown(s.weightedLaceyBulk) << ", surface "
+      << shown(s.weightedLaceySurface) << ", repose " << shown(s.reposeAngle_deg) << " deg, core "
+      << shown(s.radialSegregation) << ", petals " << s.petals << ", " << s.regime << " (airborne "
+      << shown(s.airborneFraction) << ", rest " << shown(s.restFraction) << ", bend "
+      << shown(s.surfaceBend_deg) << " deg, carried " << shown(s.carriedFraction) << "; Fr "
+      << shown(s.froude) << "), " << std::fixed << std::setprecision(2) << out.seconds << " s\n";
+}
+
+// A run shorter than the steady-state window: its second half stands in for the steady state,
+// which it may not have reached; said once, before the numbers.
+void logShortRun(std::ostream& log, const AnalysisContext& ctx) {
+  const double run = ctx.revolutions.back(), window = ctx.settings.steadyStateRevolutions;
+  if (ctx.frames >= 2 && run >= window) return;
+  log << "analyze: the run is too short for a steady state: " << shown(run) << " revolutions in " << ctx.frames
+      << (ctx.frames == 1 ? " frame" : " frames") << ", fewer than analysis.steady_state_revolutions = " << shown(window)
+      << "; its steady-state numbers (from revolution " << shown(ctx.revolutions[ctx.steadyFirstFrame])
+      << ") are those of a transient\n";
+}
+
+// Frames whose index no grid cell could give: named, as an empty field is easy to miss.
+void logUndefinedIndex(std::ostream& log, const AnalysisContext& ctx, const RunAnalysis& out) {
+  auto undefinedIn = [](const std::vector<double>& v) {
+    return std::count_if(v.begin(), v.end(), [](double m) { return std::isnan(m); });
+  };
+  const auto bulk = undefinedIn(out.weightedBulkGridMean), surface = undefinedIn(out.weightedSurfaceGridMean);
+  if (bulk == 0 && surface == 0) return;
+  log << "analyze: M undefined in " << bulk << " of " << ctx.frames << " frames (bulk) and " << surface
+      << " (surface): no grid cell of " << shown(ctx.settings.grid.cellSize_m)
+      << " m holds analysis.min_occupancy = " << shown(ctx.settings.grid.minOccupancy)
+      << " equivalent small beads; undefined values are empty in lacey.csv and summary.csv\n";
 }
 
 }  // namespace
@@ -129,14 +156,16 @@ RunAnalysis analyzeRun(const fs::path& runH5, const AnalysisSettings& settings,
   RunAnalysis out;
   for (const auto& step : steps) step->begin(ctx, out);
   log << "analyze: " << runH5.string() << ": " << ctx.frames << " frames, " << ctx.particles
-      << " particles, steady state from revolution " << fmt(ctx.revolutions[ctx.steadyFirstFrame])
+      << " particles, steady state from revolution " << shown(ctx.revolutions[ctx.steadyFirstFrame])
       << "\n";
+  logShortRun(log, ctx);
   walkFrames(ctx, steps, out);
   for (const auto& step : steps) step->finish(ctx, out);
   out.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
   writeAnalysis(ctx, steps, out);
   logSummary(log, out);
+  logUndefinedIndex(log, ctx, out);
   return out;
 }
 

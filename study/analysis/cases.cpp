@@ -9,7 +9,7 @@ namespace drumseg::analysis {
 namespace {
 
 std::string num(double v) {
-  if (std::isnan(v)) return "nan";
+  if (std::isnan(v)) return "";  // undefined: an empty field
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;

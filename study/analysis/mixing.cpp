@@ -95,11 +95,16 @@ MixingResult indexOnGrid(std::span<const Eigen::Vector2d> xy, std::span<const do
   }
   MixingResult r;
   r.cellsUsed = used;
-  if (used == 0) {
-    r.lacey = std::numeric_limits<double>::quiet_NaN();
+  if (used == 0) {  // undefined, not 0 ("perfectly mixed")
+    r.weightedLacey = r.lacey = r.smallFraction = std::numeric_limits<double>::quiet_NaN();
     return r;
   }
   const double abar = nSmall / nTotal;
+  r.smallFraction = abar;
+  if (nSmall == 0.0 || nSmall == nTotal) {  // one kind only: nothing to be mixed, no index
+    r.weightedLacey = r.lacey = std::numeric_limits<double>::quiet_NaN();
+    return r;
+  }
   double weightedSq = 0.0, plainSq = 0.0;
   for (std::size_t c = 0; c < equivAll.size(); ++c) {
     if (equivAll[c] > 0.0 && equivAll[c] >= grid.minOccupancy) {
@@ -110,7 +115,6 @@ MixingResult indexOnGrid(std::span<const Eigen::Vector2d> xy, std::span<const do
   }
   // k = sum k_i = 1 over the used cells (eq. 9).
   r.weightedLacey = std::sqrt(weightedSq);
-  r.smallFraction = abar;
   const double s2 = plainSq / used;
   const double s02 = abar * (1.0 - abar);
   const double nMean = nTotal / used;
@@ -183,7 +187,7 @@ GridMixing mixingOverOffsets(std::span<const Eigen::Vector2d> xy,
     hi = std::max(hi, m);
   }
   out.mean = sum / static_cast<double>(offsets.size());
-  out.spread = hi - lo;
+  out.spread = std::isnan(sum) ? sum : hi - lo;  // min/max skip a NaN, the sum does not
   return out;
 }
 

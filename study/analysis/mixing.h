@@ -77,7 +77,9 @@ struct MixingResult {
 // offset outside [0, cellSize_m) (naming grid.offsetX_m or grid.offsetY_m), an isSmall value
 // other than 0/1, or a centre outside the square [-R, R]^2 (naming the particle index and its
 // position).
-// With no used cell, every field is 0 except lacey (NaN).
+// With no used cell (none reaches minOccupancy) the index is undefined: weightedLacey, lacey and
+// smallFraction are NaN and cellsUsed is 0, never M = 0, which would read "perfectly mixed".
+// Used cells holding one kind only (smallFraction 0 or 1) leave the indices NaN as well.
 MixingResult mixingIndex(std::span<const Eigen::Vector2d> xy, std::span<const double> diameter_m,
                          std::span<const std::uint8_t> isSmall, double drumRadius_m,
                          double dSmallRef_m, const MixingGrid& grid);

@@ -16,12 +16,15 @@ namespace {
 
 constexpr double kNaNReport = std::numeric_limits<double>::quiet_NaN();
 
+// In the report an index that could not be computed reads "undefined"; in the CSV it is empty.
 std::string fmt(double v, const char* f = "%.6g") {
-  if (std::isnan(v)) return "nan";
+  if (std::isnan(v)) return "undefined";
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
   return buf;
 }
+
+std::string csvNumber(double v) { return std::isnan(v) ? std::string() : fmt(v); }
 
 bool same(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(1.0, std::abs(b)); }
 
@@ -47,16 +50,16 @@ std::string summaryCsvHeader() {
 std::string summaryCsvRow(const RunSummary& r) {
   std::ostringstream s;
   s << csvField(r.run) << ',' << csvField(r.caseLabel) << ',' << r.replicate << ','
-    << fmt(r.rpm) << ',' << fmt(r.volumeRatio) << ',' << fmt(r.froude) << ','
-    << csvField(r.regime) << ',' << fmt(r.airborneFraction) << ',' << fmt(r.restFraction) << ','
-    << fmt(r.surfaceBend_deg) << ',' << fmt(r.carriedFraction) << ',' << fmt(r.reposeAngle_deg)
-    << ',' << fmt(r.reposeSpread_deg) << ',' << fmt(r.weightedLaceyBulk) << ','
-    << fmt(r.weightedLaceySurface) << ',' << fmt(r.weightedLaceyBulkGridMean) << ','
-    << fmt(r.weightedLaceyBulkGridSpread) << ',' << fmt(r.weightedLaceySurfaceGridMean) << ','
-    << fmt(r.weightedLaceySurfaceGridSpread) << ',' << fmt(r.laceyBulk) << ','
-    << fmt(r.laceySurface) << ',' << r.petals << ',' << fmt(r.radialSegregation) << ','
-    << fmt(r.activeLayerThickness_m) << ',' << fmt(r.steadyStateTime_s) << ','
-    << fmt(r.steadyStateRevolutions) << ',' << fmt(r.runRevolutions) << ',' << fmt(r.runTime_s);
+    << csvNumber(r.rpm) << ',' << csvNumber(r.volumeRatio) << ',' << csvNumber(r.froude) << ','
+    << csvField(r.regime) << ',' << csvNumber(r.airborneFraction) << ',' << csvNumber(r.restFraction) << ','
+    << csvNumber(r.surfaceBend_deg) << ',' << csvNumber(r.carriedFraction) << ',' << csvNumber(r.reposeAngle_deg)
+    << ',' << csvNumber(r.reposeSpread_deg) << ',' << csvNumber(r.weightedLaceyBulk) << ','
+    << csvNumber(r.weightedLaceySurface) << ',' << csvNumber(r.weightedLaceyBulkGridMean) << ','
+    << csvNumber(r.weightedLaceyBulkGridSpread) << ',' << csvNumber(r.weightedLaceySurfaceGridMean) << ','
+    << csvNumber(r.weightedLaceySurfaceGridSpread) << ',' << csvNumber(r.laceyBulk) << ','
+    << csvNumber(r.laceySurface) << ',' << r.petals << ',' << csvNumber(r.radialSegregation) << ','
+    << csvNumber(r.activeLayerThickness_m) << ',' << csvNumber(r.steadyStateTime_s) << ','
+    << csvNumber(r.steadyStateRevolutions) << ',' << csvNumber(r.runRevolutions) << ',' << csvNumber(r.runTime_s);
   return s.str();
 }
 
@@ -395,6 +398,14 @@ void writePaperComparison(std::ostream& out, std::span<const RunSummary> runs, c
       << "M is the weighted Lacey index of eq. 8 (with its square): the weighted standard deviation of the cell "
          "small-particle fraction, 0 = perfectly mixed, averaged over the grid offsets of analysis.grid_offsets. "
          "Volume ratio is small : big. Numbers are case means with their 95 % interval in brackets (cases.csv).\n\n";
+  std::string undefinedM;
+  for (const RunSummary& r : runs)
+    if (std::isnan(r.weightedLaceyBulkGridMean) || std::isnan(r.weightedLaceySurfaceGridMean))
+      undefinedM += (undefinedM.empty() ? "" : ", ") + r.run;
+  if (!undefinedM.empty())
+    out << "M is undefined (no grid cell holds analysis.min_occupancy equivalent small beads, so no cell qualifies; "
+           "empty in summary.csv) for the runs: "
+        << undefinedM << ". They take no part in the findings that need M.\n\n";
   out << "## Numbers the paper gives\n\n| quantity | ours | paper (simulation) | paper (experiment) |\n|---|---|---|---|\n";
   const CaseSummary* c2 = j.find(2, 1);
   out << "| dynamic repose angle, 2 rpm, ratio 1 (deg) | " << caseValue(c2, "repose_angle_deg", "%.1f")

@@ -111,8 +111,10 @@ std::unique_ptr<AnalysisStep> makeSummaryStep();
 
 // Mean of values[first..] skipping NaN; NaN when first is past the end.
 double tailMean(const std::vector<double>& v, std::size_t first);
-// v with 9 significant digits; "nan" when not finite.
+// v with 9 significant digits for the CSV tables; empty when not finite (undefined).
 std::string fmt(double v);
+// The same for the log: "undefined" when not finite.
+std::string shown(double v);
 // A CSV table of number columns (fmt), as many rows as its shortest column, written atomically.
 struct CsvColumn {
   const char* name;

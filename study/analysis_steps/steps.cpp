@@ -29,8 +29,10 @@ double tailMean(const std::vector<double>& v, std::size_t first) {
   return analysis::seriesStats(v, first).mean;
 }
 
+std::string shown(double v) { return std::isfinite(v) ? fmt(v) : std::string("undefined"); }
+
 std::string fmt(double v) {
-  if (!std::isfinite(v)) return "nan";
+  if (!std::isfinite(v)) return "";  // undefined: an empty CSV field
   std::ostringstream s;
   s << std::setprecision(9) << v;
   return s.str();

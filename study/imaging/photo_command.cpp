@@ -177,6 +177,17 @@ SpotReading readBeads(const GrayImage& gray, const DrumCircle& drum, const Argum
   return detectWith(gray, drum, spots, origin);
 }
 
+// An index that could not be computed is an empty field, never 0 ("perfectly mixed").
+std::string indexField(double v) { return std::isnan(v) ? std::string() : fmt(v); }
+
+// Why the image gives no mixing index.
+std::string whyNoIndex(int nBig, int nSmall, const ImageMixingOptions& mixing) {
+  if (nBig + nSmall == 0) return "no bead detected: check the photo, --drum and --threshold";
+  if (nBig == 0) return "every bead read as small: check --big-area";
+  if (nSmall == 0) return "every bead read as big: check --small-area and --big-area";
+  return "no grid cell holds --min-occupancy " + fmt(mixing.grid.minOccupancy) + " equivalent small beads";
+}
+
 const char* const kIndexHeader =
     "image,width_px,height_px,drum_cx_px,drum_cy_px,drum_r_px,threshold,small_area_px,"
     "big_area_px,big,small,weighted_lacey,lacey,small_fraction,cells_used\n";
@@ -204,13 +215,15 @@ std::string writeResults(const fs::path& file, const render::Image& image,
   row << file.string() << ',' << image.width << ',' << image.height << ','
       << fmt(drum.centreX_px) << ',' << fmt(drum.centreY_px) << ',' << fmt(drum.radius_px) << ','
       << spots.threshold << ',' << spots.smallMinArea_px << ',' << spots.bigMinArea_px << ','
-      << nBig << ',' << nSmall << ',' << fmt(index.weightedLacey) << ',' << fmt(index.lacey)
-      << ',' << fmt(index.smallFraction) << ',' << index.cellsUsed << '\n';
+      << nBig << ',' << nSmall << ',' << indexField(index.weightedLacey) << ','
+      << indexField(index.lacey) << ',' << indexField(index.smallFraction) << ',' << index.cellsUsed << '\n';
   writeText(out / (stem + "_index.csv"), kIndexHeader + row.str());
   render::writePng(annotate(image, detections, drum), out / (stem + "_annotated.png"));
-  std::cout << file.string() << ": " << nBig << " big, " << nSmall
-            << " small, weighted Lacey M = " << fmt(index.weightedLacey) << " (Lacey "
-            << fmt(index.lacey) << ", " << index.cellsUsed << " cells, threshold "
+  std::cout << file.string() << ": " << nBig << " big, " << nSmall << " small, weighted Lacey M "
+            << (std::isnan(index.weightedLacey)
+                    ? "undefined (" + whyNoIndex(nBig, nSmall, mixing) + "; empty in the CSV)"
+                    : "= " + fmt(index.weightedLacey))
+            << " (Lacey " << (std::isnan(index.lacey) ? "undefined" : fmt(index.lacey)) << ", " << index.cellsUsed << " cells, threshold "
             << spots.threshold << ", big >= " << spots.bigMinArea_px << " px " << reading.origin
             << ")\n";
   return row.str();

@@ -39,7 +39,8 @@ std::string writeRun(const ScratchDir& d, const std::vector<std::uint8_t>& speci
     r.step = static_cast<std::int64_t>(i) * 1000;
     r.time_s = static_cast<double>(i) * 3.75;  // half a revolution at 8 rpm
     r.revolutions = 0.5 * static_cast<double>(i);
-    r.position = {-0.006f, -0.015f, 0, 0.006f, -0.015f, 0, -0.002f, -0.017f, 0, 0.002f, -0.017f, 0};
+    // Against the front plate (z + r = L/2), so the surface layer holds all four.
+    r.position = {-0.006f, -0.015f, 0.001f, 0.006f, -0.015f, 0.001f, -0.002f, -0.017f, 0.0016f, 0.002f, -0.017f, 0.0016f};
     r.velocity.assign(12, 0.0f);
     r.angularVelocity.assign(12, 0.0f);
   });
@@ -119,6 +120,43 @@ TEST(Analyze, GridOffsetSeriesAreWrittenAndReadBack) {
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()), "analysis setting 'grid_offsets' = '3': allowed values 1, 4, 16");
   }
+}
+
+// No grid cell reaches min_occupancy: M is undefined, never 0 ("perfectly mixed"), named in the
+// log and empty in lacey.csv. Was: M = 0 with rc 0 (analyze --min-occupancy 1e300).
+TEST(Analyze, IndexWithNoQualifyingCellIsUndefinedAndSaidSo) {
+  ScratchDir d("analyze_undefined");
+  const std::string run = writeRun(d, {0, 0, 1, 1});
+  AnalysisSettings settings;
+  settings.grid.cellSize_m = 0.008;
+  settings.grid.minOccupancy = 1e300;
+  std::ostringstream log;
+  const RunAnalysis a = analyzeRun(run, settings, d.path() / "a", log);
+  EXPECT_TRUE(std::isnan(a.summary.weightedLaceyBulk));
+  EXPECT_TRUE(std::isnan(a.summary.weightedLaceyBulkGridMean));
+  EXPECT_TRUE(std::isnan(a.summary.weightedLaceySurfaceGridMean));
+  EXPECT_NE(log.str().find("analyze: M undefined in 2 of 2 frames (bulk) and 2 (surface): no grid cell of 0.008 m "
+                           "holds analysis.min_occupancy = 1e+300 equivalent small beads; undefined values are empty "
+                           "in lacey.csv and summary.csv"),
+            std::string::npos)
+      << log.str();
+  EXPECT_NE(log.str().find("M bulk undefined, surface undefined"), std::string::npos) << log.str();
+  const std::string csv = testing::readText((d.path() / "a" / "lacey.csv").string());
+  EXPECT_EQ(csv.find("nan"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n0,0,,,,,"), std::string::npos) << csv;  // revolutions, time, then the undefined indices
+}
+
+// Half a revolution where the steady state is the last 3: said, not passed off as a steady state.
+TEST(Analyze, RunTooShortForASteadyStateSaysSo) {
+  ScratchDir d("analyze_short");
+  const std::string run = writeRun(d, {0, 0, 1, 1});
+  std::ostringstream log;
+  analyzeRun(run, AnalysisSettings{}, d.path() / "a", log);
+  EXPECT_NE(log.str().find("analyze: the run is too short for a steady state: 0.5 revolutions in 2 frames, fewer "
+                           "than analysis.steady_state_revolutions = 3; its steady-state numbers (from revolution "
+                           "0.5) are those of a transient"),
+            std::string::npos)
+      << log.str();
 }
 
 }  // namespace

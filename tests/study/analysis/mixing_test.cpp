@@ -172,12 +172,17 @@ TEST(Mixing, RejectsBadInput) {
   }
   std::vector<double> shortD = {1e-3};
   EXPECT_THROW(mixingIndex(bed.xy, shortD, bed.isSmall, 0.1, 1e-3, {}), std::invalid_argument);
-  // No used cell: zeros and an undefined classical index.
+  // No used cell: every index undefined (was M = 0, "perfectly mixed").
   Bed one;
   one.add({0.0, -0.05}, 1e-3, true);
   const MixingResult r = mixingIndex(one.xy, one.diameter_m, one.isSmall, 0.1, 1e-3, {});
   EXPECT_EQ(r.cellsUsed, 0);
   EXPECT_TRUE(std::isnan(r.lacey));
+  EXPECT_TRUE(std::isnan(r.weightedLacey));
+  EXPECT_TRUE(std::isnan(r.smallFraction));
+  const GridMixing g = mixingOverOffsets(one.xy, one.diameter_m, one.isSmall, 0.1, 1e-3, {});
+  EXPECT_TRUE(std::isnan(g.mean));
+  EXPECT_TRUE(std::isnan(g.spread));
 }
 
 // A deterministic bed (no library distribution, whose output is implementation-defined):

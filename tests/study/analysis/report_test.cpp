@@ -29,7 +29,8 @@ TEST(Report, CsvHeaderAndRowsLineUp) {
   EXPECT_EQ(row.rfind("\"a,b\",paper_rpm=2 volume_ratio=1,2,2,1,", 0), 0u) << row;
   EXPECT_EQ(header.rfind("run,case,replicate,rpm,volume_ratio,froude,regime,", 0), 0u);
   EXPECT_NE(row.find(",slumping,"), std::string::npos);
-  EXPECT_NE(row.find(",nan,"), std::string::npos);  // laceySurface
+  EXPECT_NE(row.find(",,"), std::string::npos);  // laceySurface: undefined, an empty field (was "nan")
+  EXPECT_EQ(row.find("nan"), std::string::npos);
   std::ostringstream csv;
   const std::vector<RunSummary> two = {r, r};
   writeSummaryCsv(csv, two);
@@ -38,4 +39,23 @@ TEST(Report, CsvHeaderAndRowsLineUp) {
 }
 
 }  // namespace
+// A run whose M is undefined (no grid cell qualified) is named in the report, not read as 0.
+TEST(Report, UndefinedIndexIsNamedInTheComparison) {
+  RunSummary r;
+  r.run = "run-a";
+  r.caseLabel = "paper_rpm=2 volume_ratio=1";
+  r.rpm = 2;
+  r.volumeRatio = 1;
+  r.weightedLaceyBulkGridMean = NAN;
+  r.weightedLaceySurfaceGridMean = NAN;
+  std::ostringstream md;
+  const std::vector<RunSummary> runs = {r};
+  writePaperComparison(md, runs);
+  EXPECT_NE(md.str().find("M is undefined (no grid cell holds analysis.min_occupancy equivalent small beads, so no "
+                          "cell qualifies; empty in summary.csv) for the runs: run-a."),
+            std::string::npos)
+      << md.str();
+  EXPECT_EQ(md.str().find("nan"), std::string::npos) << md.str();
+}
+
 }  // namespace drumseg::analysis

@@ -221,4 +221,37 @@ TEST(PhotoCommand, MaxPixelsIsPassedToTheReader) {
             "--max-pixels N");
 }
 
+// An image that gives no mixing index says why and leaves the CSV field empty; it was M = 0
+// ("perfectly mixed") with rc 0 for --big-area 1000000 and for a black photo with --drum.
+std::string photoOutput(const std::vector<std::string>& args) {
+  ::testing::internal::CaptureStdout();
+  const int rc = imaging::photoCommand(args);
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  EXPECT_EQ(rc, 0);
+  return out;
+}
+
+TEST(PhotoCommand, NoIndexIsUndefinedWithTheReason) {
+  const fs::path out = scratch() / "undefined";
+  const std::string allSmall = photoOutput({photoFile().string(), "--drum", "480,300,288", "--drum-radius-m", "0.05",
+                                            "--big-area", "1000000", "--out", out.string()});
+  EXPECT_NE(allSmall.find(": 0 big, 2777 small, weighted Lacey M undefined (every bead read as small: check --big-area; empty in "
+                          "the CSV) (Lacey undefined, "),
+            std::string::npos)
+      << allSmall;
+  const auto values = split(lines(out / "bed_index.csv").at(1) + ",end");
+  EXPECT_EQ(values.at(11), "");  // weighted_lacey
+  EXPECT_EQ(values.at(12), "");  // lacey
+
+  render::Image black(960, 600, 3);
+  const fs::path blackFile = scratch() / "black.png";
+  render::writePng(black, blackFile);
+  const std::string none = photoOutput({blackFile.string(), "--drum", "480,300,288", "--drum-radius-m", "0.05",
+                                        "--threshold", "200", "--big-area", "9", "--out", out.string()});
+  EXPECT_NE(none.find(": 0 big, 0 small, weighted Lacey M undefined (no bead detected: check the photo, --drum and "
+                      "--threshold; empty in the CSV)"),
+            std::string::npos)
+      << none;
+}
+
 }  // namespace
