@@ -610,6 +610,10 @@ YAML::Node loadYaml(const std::string& path) {
     throw StudyError(path + ":" + std::to_string(line) + ": YAML syntax error: a line starting with ',' outside " +
                      "[ ] or { } (a list's values go inside its brackets; quote a text that starts with ',')");
   }
+  if (const int line = lineNestedDeeperThan(text, kMaxYamlNesting)) {
+    throw StudyError(path + ":" + std::to_string(line) + ": YAML nested too deeply: more than " +
+                     std::to_string(kMaxYamlNesting) + " levels of mappings and lists (a study file nests 3)");
+  }
   requireYamlParserFinishes(path, text);
   std::vector<YAML::Node> docs;
   try {

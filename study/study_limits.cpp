@@ -94,6 +94,48 @@ void checkSettleSteps(const RunSpec& r, std::vector<LimitProblem>& out) {
 
 }  // namespace
 
+// An estimate that errs on the deep side is enough: a study file nests 3 levels, the limit 64.
+// Quotes are taken to end with their line (a quoted text spanning lines is not nesting).
+int lineNestedDeeperThan(const std::string& text, int levels) {
+  std::vector<std::size_t> indents;  // the open block levels' indentations
+  int flow = 0, line = 0;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string l = text.substr(start, end - start);
+    start = end + 1;
+    ++line;
+    std::size_t i = l.find_first_not_of(" \t");
+    if (i == std::string::npos || (flow == 0 && l[i] == '#')) continue;
+    if (flow == 0) {  // a block line: its indentation opens or closes levels
+      while (!indents.empty() && indents.back() > i) indents.pop_back();
+      if (indents.empty() || indents.back() < i) indents.push_back(i);
+      while (i + 1 < l.size() && l[i] == '-' && (l[i + 1] == ' ' || l[i + 1] == '\t')) {
+        indents.push_back(i + 1);  // "- - a": each entry marker a level
+        i = l.find_first_not_of(" \t", i + 1);
+        if (i == std::string::npos) i = l.size();
+      }
+    }
+    char quote = 0, previous = ':';  // a quote opens a value, not "it's"
+    for (; i < l.size(); ++i) {
+      const char c = l[i];
+      if (quote) {
+        if (c == quote) quote = 0;
+        continue;
+      }
+      if (c == '#' && i > 0 && (l[i - 1] == ' ' || l[i - 1] == '\t')) break;
+      if ((c == '"' || c == '\'') && std::strchr(":[{,-?", previous)) quote = c;
+      else if (c == '[' || c == '{') ++flow;
+      else if ((c == ']' || c == '}') && flow > 0) --flow;
+      if (static_cast<int>(indents.size()) + flow > levels) return line;
+      if (c != ' ' && c != '\t') previous = c;
+    }
+    if (static_cast<int>(indents.size()) + flow > levels) return line;
+  }
+  return 0;
+}
+
 std::string readStudyFileText(const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) throw StudyError(path + ": cannot read: " + std::strerror(errno));

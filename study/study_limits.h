@@ -36,6 +36,13 @@ constexpr double kMaxBeadsPerBed = 1e8;
 // kMaxStudyFileBytes; returns its text otherwise, read to at most that size.
 std::string readStudyFileText(const std::string& path);
 
+// YAML nesting (mappings and lists inside each other): a study nests 3 levels; yaml-cpp gives up
+// at a few hundred with "bad file", and a deep file could exhaust its stack.
+constexpr int kMaxYamlNesting = 64;
+// The first line (1-based) where `text` nests deeper than `levels` (block indentation, '- '
+// entries and [ ] { } counted), 0 if none.
+int lineNestedDeeperThan(const std::string& text, int levels);
+
 // A limit a resolved run breaks: the key to change and what is wrong, e.g. key
 // "integration.dt_s", why "run.revolutions 10 at 2 rpm take 3e+302 steps of this size; ...".
 struct LimitProblem {

@@ -173,5 +173,22 @@ TEST(StudyLimits, SkinRangeOfKeysIsTheOneThatIsAccepted) {
   EXPECT_EQ(errorWith(d, "integration: {skin_m: 1e-6}\n"), "");
 }
 
+// Was: "YAML syntax error: bad file" (yaml-cpp's words for its depth limit).
+TEST(StudyLimits, DeeplyNestedYamlSaysSoWithTheLimit) {
+  ScratchDir d("limits_deep");
+  const std::string f = d.file("s.yaml");
+  writeText(f, "study: t\nmatrix:\n  drum.rpm: " + std::string(1000, '[') + std::string(1000, ']') + "\n");
+  EXPECT_EQ(errorOf(f), f + ":3: YAML nested too deeply: more than 64 levels of mappings and lists (a study file "
+                            "nests 3)");
+  std::string block = "study: t\nx:\n";
+  for (int k = 1; k < 1000; ++k) block += std::string(2 * k, ' ') + "a:\n";
+  writeText(f, block);
+  EXPECT_EQ(errorOf(f), f + ":66: YAML nested too deeply: more than 64 levels of mappings and lists (a study file "
+                            "nests 3)");
+  // The project's own studies, with their comments and quotes, are far from it.
+  for (const char* s : {"paper.yaml", "reduced.yaml", "ci.yaml"})
+    EXPECT_EQ(lineNestedDeeperThan(testing::readText(std::string(DRUMSEG_SOURCE_DIR) + "/studies/" + s), 5), 0) << s;
+}
+
 }  // namespace
 }  // namespace drumseg::study
