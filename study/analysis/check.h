@@ -10,6 +10,10 @@
 
 namespace drumseg::analysis::detail {
 
+// The reference diameter of the indices, in the study's words (beads.small.d_min_m .. d_max_m).
+inline constexpr const char* kSmallReferenceName =
+    "the mean small-bead diameter (m, between beads.small.d_min_m and beads.small.d_max_m)";
+
 inline std::string num(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.9g", v);

@@ -20,7 +20,8 @@ void checkArguments(const char* where, std::size_t n, std::size_t nDiameter, std
   detail::requireSameSize(where, "diameter_m", nDiameter, n);
   detail::requireSameSize(where, "isSmall", nSmall, n);
   detail::requirePositive(where, "drumRadius_m", drumRadius_m);
-  detail::requirePositive(where, "dSmallRef_m", dSmallRef_m);
+  // Named as the study names it: the reference is the mean small-bead diameter.
+  detail::requirePositive(where, detail::kSmallReferenceName, dSmallRef_m);
   // At most kMaxCellsAcross cells across the drum: a tiny cell would overflow the cell count.
   detail::requireInRange(where, "grid.cellSize_m", grid.cellSize_m, 2.0 * drumRadius_m / kMaxCellsAcross,
                          2.0 * drumRadius_m);

@@ -17,7 +17,8 @@ RadialSegregation radialSegregation(std::span<const Eigen::Vector2d> xy,
   detail::requireSameSize(where, "diameter_m", diameter_m.size(), xy.size());
   detail::requireSameSize(where, "isSmall", isSmall.size(), xy.size());
   detail::requirePositive(where, "drumRadius_m", drumRadius_m);
-  detail::requirePositive(where, "dSmallRef_m", dSmallRef_m);
+  // Named as the study names it: the reference is the mean small-bead diameter.
+  detail::requirePositive(where, detail::kSmallReferenceName, dSmallRef_m);
   detail::requireInRange(where, "RadialParams.bins", params.bins, 1, 1e6);
   detail::requireNonNegative(where, "RadialParams.minOccupancy", params.minOccupancy);
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();

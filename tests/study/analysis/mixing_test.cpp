@@ -151,8 +151,14 @@ TEST(Mixing, RejectsBadInput) {
   bed.add({0.0, -0.05}, 1e-3, true);
   EXPECT_THROW(mixingIndex(bed.xy, bed.diameter_m, bed.isSmall, -0.1, 1e-3, {}),
                std::invalid_argument);
-  EXPECT_THROW(mixingIndex(bed.xy, bed.diameter_m, bed.isSmall, 0.1, 0.0, {}),
-               std::invalid_argument);
+  // Named as the study names it (was "dSmallRef_m = 0").
+  try {
+    mixingIndex(bed.xy, bed.diameter_m, bed.isSmall, 0.1, 0.0, {});
+    FAIL() << "a reference diameter of 0 was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "mixingIndex: the mean small-bead diameter (m, between beads.small.d_min_m and "
+                                     "beads.small.d_max_m) = 0, must be finite and > 0");
+  }
   EXPECT_THROW(mixingIndex(bed.xy, bed.diameter_m, bed.isSmall, 0.1, 1e-3, {0.0, 10.0}),
                std::invalid_argument);
   // 1e-12 m cells would be 2e11 across: the cell count overflowed an int.
