@@ -264,6 +264,20 @@ SettledBed readSettledBed(const std::string& bedPath) {
 }
 fs::path bedFilePath(const fs::path& outDir, const std::string& bedId) { return outDir / "beds" / (bedId + ".bed"); }
 
+namespace {
+// "settled " when the kinetic energy fell to the threshold; when the time cap ended settling
+// first, says so, with the numbers, rather than "settled".
+std::string settlingOutcome(const FillReport& rep, const FillParams& fill) {
+  if (rep.finalKineticEnergy_J <= fill.settleKineticEnergy_J) return "settled ";
+  std::ostringstream s;
+  s << "NOT settled: the time cap fill.max_settle_time_s = " << fill.maxSettleTime_s
+    << " s per phase ended settling with a kinetic energy of " << rep.finalKineticEnergy_J
+    << " J per bead, above fill.settle_kinetic_energy_J = " << fill.settleKineticEnergy_J
+    << " (raise the cap to settle the bed); ";
+  return s.str();
+}
+}  // namespace
+
 fs::path makeBed(const std::string& bedYamlPath, std::ostream& console) {
   RunSpec spec = loadBedFile(bedYamlPath);
   const fs::path bedPath = fs::path(bedYamlPath).replace_extension(".bed");
@@ -283,7 +297,7 @@ fs::path makeBed(const std::string& bedYamlPath, std::ostream& console) {
   BedFile bed{spec.bedId, engineVersion(), rep, sim.stepCount(), sim.checkpoint()};
   writeBedFile(bedPath.string(), bed);
   std::ostringstream s;
-  s << "bed " << spec.bedId << ": settled " << rep.nBig << " big + " << rep.nSmall << " small in "
+  s << "bed " << spec.bedId << ": " << settlingOutcome(rep, spec.fill) << rep.nBig << " big + " << rep.nSmall << " small in "
     << rep.settleTime_s << " s simulated ("
     << std::llround(rep.settleTime_s / spec.sim.integration.dt_s)  // levelling restarts the step count
     << " steps, " << wall << " s wall); fill fraction "
