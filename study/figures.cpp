@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <sstream>
 
@@ -183,20 +184,49 @@ int figuresCommand(const std::vector<std::string>& args) {
   return r.problems.empty() ? 0 : 1;
 }
 
+namespace {
+
+// The value of an animate option as a number in [lo, hi]; what is wrong otherwise, naming the
+// option, the value and the range (a bare usage line said nothing of it).
+double animateOption(const std::string& option, const std::string& text, double lo, double hi, bool integer) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  const bool whole = !integer || v == std::floor(v);
+  if (used != text.size() || text.empty() || !(v >= lo && v <= hi) || !whole) {
+    char range[64];
+    std::snprintf(range, sizeof range, "[%g, %g]", lo, hi);
+    throw std::invalid_argument(option + " " + text + ": expected " + (integer ? "a whole number" : "a number") +
+                                " in " + range);
+  }
+  return v;
+}
+
+}  // namespace
+
 int animateCommand(const std::vector<std::string>& args) {
   std::string run, out;
   double fps = 10;
   std::size_t every = 1;
+  const char* usage = "usage: drumseg animate RUN.h5 [--out DIR] [--fps N] [--every K]\n";
   for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--out" && i + 1 < args.size()) out = args[++i];
-    else if (args[i] == "--fps" && i + 1 < args.size()) fps = std::stod(args[++i]);
-    else if (args[i] == "--every" && i + 1 < args.size()) every = std::stoul(args[++i]);
+    const bool hasValue = i + 1 < args.size();
+    if (args[i] == "--out" && hasValue) out = args[++i];
+    else if (args[i] == "--fps" && hasValue) fps = animateOption("--fps", args[++i], 0.01, 1000, false);
+    else if (args[i] == "--every" && hasValue)
+      every = static_cast<std::size_t>(animateOption("--every", args[++i], 1, 1e9, true));
+    else if (args[i] == "--out" || args[i] == "--fps" || args[i] == "--every")
+      throw std::invalid_argument(args[i] + " needs a value");
     else if (!args[i].empty() && args[i][0] == '-')
       throw std::invalid_argument("unknown option " + args[i]);
     else run = args[i];
   }
-  if (run.empty() || every == 0) {
-    std::cerr << "usage: drumseg animate RUN.h5 [--out DIR] [--fps N] [--every K]\n";
+  if (run.empty()) {
+    std::cerr << "drumseg animate: no RUN.h5 given\n" << usage;
     return 2;
   }
   RunFileReader reader(run);
