@@ -1,4 +1,5 @@
 #include "render/context.h"
+#include "render/memory_guard.h"
 
 #include <GL/osmesa.h>
 
@@ -76,6 +77,9 @@ OffscreenContext::OffscreenContext(int width_px, int height_px) : impl_(std::mak
                          OSMESA_CONTEXT_MINOR_VERSION,
                          2,
                          0};
+  // llvmpipe crashes rather than failing when the address space runs out: ask first.
+  requireAddressSpace(kRendererAddressSpace, "the OpenGL renderer (OSMesa)");
+  reportCrashesUnderMemoryLimit();
   impl_->context = OSMesaCreateContextAttribs(attribs, nullptr);
   if (impl_->context == nullptr)
     throw std::runtime_error("OSMesa could not create an OpenGL 3.2 core context");

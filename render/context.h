@@ -20,8 +20,9 @@ namespace drumseg::render {
 
 class OffscreenContext {
  public:
-  // Throws std::invalid_argument for a size outside [1, 16384] px and std::runtime_error when
-  // OSMesa cannot give an OpenGL 3.2 core context.
+  // Throws std::invalid_argument for a size outside [1, 16384] px, render::OutOfMemory
+  // (render/memory_guard.h) when the address space the renderer needs is not there, and
+  // std::runtime_error when OSMesa cannot give an OpenGL 3.2 core context.
   OffscreenContext(int width_px, int height_px);
   ~OffscreenContext();
   OffscreenContext(const OffscreenContext&) = delete;

@@ -9,6 +9,7 @@
 #include "render/animation.h"
 #include "render/context.h"
 #include "render/gallery.h"
+#include "render/memory_guard.h"
 #include "render/snapshot.h"
 #include "study/analysis/cases.h"
 #include "study/analysis/report.h"
@@ -133,8 +134,9 @@ FigureSetResult makeFigureSet(const StudySpec& study, const fs::path& outDir, st
         result.written.push_back(f.file);
         log << "figures: " << f.file << "\n";
       } catch (const std::exception& ex) {
-        result.problems.push_back(f.file + ": " + ex.what());
-        log << "figures: " << f.file << " not made: " << ex.what() << "\n";
+        const std::string why = render::outOfMemoryText(ex);  // "std::bad_alloc" said nothing
+        result.problems.push_back(f.file + ": " + why);
+        log << "figures: " << f.file << " not made: " << why << "\n";
       }
     }
   }

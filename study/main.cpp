@@ -3,10 +3,12 @@
 #include <filesystem>
 #include <cstdlib>
 #include <iostream>
+#include <new>
 #include <string>
 #include <vector>
 
 #include "engine/params.h"
+#include "render/memory_guard.h"
 #include "study/analyze.h"
 #include "study/bench_command.h"
 #include "study/config.h"
@@ -176,6 +178,9 @@ int main(int argc, char** argv) {
     } catch (const drumseg::ParameterError& e) {
       std::cerr << "drumseg " << name << ": parameter " << e.what() << "\n";
       return 2;
+    } catch (const std::bad_alloc& e) {
+      std::cerr << "drumseg " << name << ": " << drumseg::render::outOfMemoryText(e) << "\n";
+      return 1;
     } catch (const std::exception& e) {
       std::cerr << "drumseg " << name << ": " << e.what() << "\n";
       return 1;
