@@ -17,7 +17,7 @@ target_compile_definitions(drumseg_fuzz_readers PRIVATE DRUMSEG_VERSION="${PROJE
 target_link_libraries(drumseg_fuzz_readers PUBLIC drumseg_engine yaml-cpp ${HDF5_LIBRARIES}
   PNG::PNG JPEG::JPEG ${VTK_LIBRARIES} Eigen3::Eigen OpenMP::OpenMP_CXX)
 
-set(DRUMSEG_FUZZ_TARGETS fuzz_yaml fuzz_png fuzz_jpeg fuzz_runh5 fuzz_checkpoint)
+set(DRUMSEG_FUZZ_TARGETS fuzz_yaml fuzz_png fuzz_jpeg fuzz_runh5 fuzz_checkpoint fuzz_journal)
 foreach(t ${DRUMSEG_FUZZ_TARGETS})
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE drumseg_fuzz_readers)

@@ -11,6 +11,7 @@
 #include "study/config.h"
 #include "study/h5.h"
 #include "study/run_file.h"
+#include "study/run_journal.h"
 #include "study/runner.h"
 
 namespace drumseg::fuzz {
@@ -175,6 +176,74 @@ Outcome checkpoint(const std::uint8_t* data, std::size_t size) {
     return restoreBytes(bed.state);
   }
   return restoreBytes(std::vector<std::uint8_t>(data, data + size));
+}
+
+namespace {
+
+// What a run of the journal's beads states in its run.h5 (the seeds' scene).
+study::RunMeta journalMeta() {
+  const SimParams p = checkpointParams();
+  study::RunMeta meta;
+  meta.runId = "fuzzjournal";
+  meta.radius_m = p.drum.radius_m;
+  meta.length_m = p.drum.length_m;
+  meta.rpm = p.drum.rpm;
+  for (std::size_t b = 0; b < kJournalBeads; ++b) {
+    meta.particleRadius_m.push_back(b % 2 ? 0.42e-3 : 0.9e-3);
+    meta.species.push_back(b % 2);
+  }
+  return meta;
+}
+
+}  // namespace
+
+Outcome journal(const std::uint8_t* data, std::size_t size) {
+  const Scratch file("frames.journal", data, size);
+  const std::size_t record = study::journalRecordBytes(kJournalBeads);
+  const auto frames = static_cast<std::int64_t>((size + record - 1) / record);
+  const std::string h5 = scratchFile("journal_run.h5");
+  struct Remove {
+    const std::string& path;
+    ~Remove() {
+      std::remove(path.c_str());
+      std::remove((path.substr(0, path.size() - 3) + ".xdmf").c_str());
+    }
+  } remove{h5};
+  try {
+    if (const std::string damage = study::firstDamagedFrame(file.path, kJournalBeads, frames); !damage.empty())
+      return {Verdict::Rejected, damage};
+    if (frames == 0) return {Verdict::Rejected, "no frames"};
+    study::journalToRunFile(file.path, h5, journalMeta(), study::Provenance{}, frames, kJournalBeads);
+    study::RunFileReader reader(h5);
+    FrameState state;
+    for (std::size_t i = 0; i < reader.frameCount() && i < kMaxFramesRead; ++i) reader.readFrame(i, state);
+  } catch (const h5::Error& e) {
+    return rejected(e);
+  } catch (const std::runtime_error& e) {
+    return rejected(e);
+  }
+  return {};
+}
+
+void writeJournalSeeds(const std::string& dir) {
+  const SimParams p = checkpointParams();
+  const double revolutionsPerStep = p.drum.rpm * p.integration.dt_s / 60.0;
+  for (const std::int64_t frames : {1, 3}) {
+    Simulation run(p);
+    // Beads on a line in the lower half of the drum, big and small alternating (journalMeta).
+    for (std::size_t b = 0; b < kJournalBeads; ++b) {
+      const bool big = b % 2 == 0;
+      run.addParticle({-0.006 + 0.0024 * static_cast<double>(b), -0.006, 0.0}, big ? 0.9e-3 : 0.42e-3,
+                      big ? Species::Big : Species::Small);
+    }
+    const fs::path path = fs::path(dir) / (std::to_string(frames) + (frames == 1 ? "_frame" : "_frames") + ".journal");
+    fs::remove(path);
+    study::FrameJournal j(path, kJournalBeads, 0);
+    for (std::int64_t f = 0; f < frames; ++f) {
+      if (f > 0 && !run.step(100).ok()) throw std::runtime_error("journal seed scene is unhealthy");
+      j.append(run, 100 * f, p.integration.dt_s, revolutionsPerStep);
+    }
+  }
 }
 
 }  // namespace drumseg::fuzz

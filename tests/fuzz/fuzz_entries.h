@@ -39,6 +39,17 @@ Outcome runH5(const std::uint8_t* data, std::size_t size);
 // std::runtime_error (readBedFile).
 Outcome checkpoint(const std::uint8_t* data, std::size_t size);
 
+// A frames.journal of kJournalBeads beads (study/run_journal.h), as a run that ends reads it:
+// every record's checksum (firstDamagedFrame), then run.h5 made from it (journalToRunFile) and
+// read back frame by frame (RunFileReader). The frames are the records the bytes hold, a cut-off
+// last one counted (a missing frame). Documented errors: std::runtime_error naming the journal
+// and the frame (missing, damaged), h5::Error (a field run.h5 refuses).
+Outcome journal(const std::uint8_t* data, std::size_t size);
+constexpr std::size_t kJournalBeads = 6;
+// Writes the seeds of fuzz_journal into `dir`: journals of 1 and 3 frames of a stepped scene of
+// checkpointParams() (tests/fuzz/make_seeds.cpp; the replay test checks they are accepted).
+void writeJournalSeeds(const std::string& dir);
+
 // The physics of the checkpoint target: the seeds in corpus/fuzz_checkpoint were written by a
 // Simulation of these parameters (tests/fuzz/make_seeds.cpp).
 SimParams checkpointParams();

@@ -50,6 +50,13 @@ def main(root):
     (c / "bad_magic.ckpt").write_bytes(b"DSENGCK0" + ck[8:])
     bed = (c / "settled.bed").read_bytes()
     (c / "bad_truncated.bed").write_bytes(bed[: len(bed) - 100])
+    jr = root / "fuzz_journal"
+    journal = (jr / "3_frames.journal").read_bytes()
+    record = len(journal) // 3  # 6 beads: a 48-byte header, 9 x 6 floats, an 8-byte checksum
+    (jr / "bad_cut.journal").write_bytes(journal[: 2 * record + record // 2])
+    flipped = bytearray(journal)
+    flipped[record + 60] ^= 0x10  # frame 1, a position bit
+    (jr / "bad_bit_flipped.journal").write_bytes(bytes(flipped))
 
 
 if __name__ == "__main__":

@@ -146,7 +146,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   const fs::path root = argv[1];
-  for (const char* t : {"fuzz_checkpoint", "fuzz_runh5", "fuzz_png", "fuzz_jpeg"}) fs::create_directories(root / t);
+  for (const char* t : {"fuzz_checkpoint", "fuzz_runh5", "fuzz_png", "fuzz_jpeg", "fuzz_journal"})
+    fs::create_directories(root / t);
+  fuzz::writeJournalSeeds((root / "fuzz_journal").string());
   checkpoints(root / "fuzz_checkpoint");
   runFile(root / "fuzz_runh5");
   pngs(root / "fuzz_png");

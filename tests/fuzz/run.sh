@@ -11,7 +11,7 @@ cd "$(dirname "$0")/../.."
 seconds=${FUZZ_SECONDS:-60}
 build=${FUZZ_BUILD:-build-fuzz}
 findings=${FUZZ_FINDINGS:-out/fuzz}
-targets=${FUZZ_TARGETS:-fuzz_yaml fuzz_png fuzz_jpeg fuzz_runh5 fuzz_checkpoint}
+targets=${FUZZ_TARGETS:-fuzz_yaml fuzz_png fuzz_jpeg fuzz_runh5 fuzz_checkpoint fuzz_journal}
 t0=$(date +%s)
 
 if [ ! -f "$build/CMakeCache.txt" ]; then

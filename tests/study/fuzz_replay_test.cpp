@@ -24,7 +24,7 @@ using Entry = Outcome (*)(const std::uint8_t*, std::size_t);
 const std::map<std::string, Entry>& entries() {
   static const std::map<std::string, Entry> e = {{"fuzz_yaml", studyYaml},   {"fuzz_png", image},
                                                  {"fuzz_jpeg", image},       {"fuzz_runh5", runH5},
-                                                 {"fuzz_checkpoint", checkpoint}};
+                                                 {"fuzz_checkpoint", checkpoint}, {"fuzz_journal", journal}};
   return e;
 }
 
@@ -75,7 +75,8 @@ TEST(FuzzReplay, GeneratedGoodSeedsAreAccepted) {
       {"fuzz_runh5", "tiny_run.h5"},      {"fuzz_png", "rgb_8x6.png"},
       {"fuzz_png", "rgba_4x4.png"},       {"fuzz_png", "gray_8x6.png"},
       {"fuzz_png", "gray_alpha_5x3.png"}, {"fuzz_jpeg", "rgb_16x8.jpg"},
-      {"fuzz_jpeg", "gray_8x8.jpg"}};
+      {"fuzz_jpeg", "gray_8x8.jpg"},      {"fuzz_journal", "1_frame.journal"},
+      {"fuzz_journal", "3_frames.journal"}};
   for (const auto& [target, name] : good) {
     const Outcome o = replay(target, kFuzzDir / "corpus" / target / name);
     EXPECT_EQ(o.verdict, Verdict::Accepted) << target << "/" << name << ": " << o.message;
@@ -93,6 +94,24 @@ TEST(FuzzReplay, CraftedBadSeedsAreRefusedWithMessages) {
   EXPECT_EQ(magic.message, "checkpoint: not a drumseg engine checkpoint");
   const Outcome cut = replay("fuzz_checkpoint", kFuzzDir / "corpus" / "fuzz_checkpoint" / "bad_truncated.ckpt");
   EXPECT_EQ(cut.message, "checkpoint: truncated");
+}
+
+// The journal seeds are what the writer writes today (a changed record layout regenerates them:
+// build-fuzz/fuzz/fuzz_make_seeds tests/fuzz/corpus), and a damaged copy is refused by frame.
+TEST(FuzzReplay, JournalSeedsAreCurrentAndDamageIsNamed) {
+  const fs::path dir = fs::path(scratchFile("journal_seeds"));
+  fs::create_directories(dir);
+  writeJournalSeeds(dir.string());
+  for (const char* name : {"1_frame.journal", "3_frames.journal"})
+    EXPECT_EQ(bytesOf(dir / name), bytesOf(kFuzzDir / "corpus" / "fuzz_journal" / name)) << name;
+  const Outcome cut = replay("fuzz_journal", kFuzzDir / "corpus" / "fuzz_journal" / "bad_cut.journal");
+  EXPECT_EQ(cut.verdict, Verdict::Rejected);
+  EXPECT_NE(cut.message.find(": frame 2 of 3 is missing"), std::string::npos) << cut.message;
+  const Outcome flipped = replay("fuzz_journal", kFuzzDir / "corpus" / "fuzz_journal" / "bad_bit_flipped.journal");
+  EXPECT_EQ(flipped.verdict, Verdict::Rejected);
+  EXPECT_NE(flipped.message.find(": frame 1 of 3 is damaged (its checksum does not match its bytes)"), std::string::npos)
+      << flipped.message;
+  fs::remove_all(dir);
 }
 
 }  // namespace
