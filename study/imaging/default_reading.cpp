@@ -1,6 +1,7 @@
 #include "study/imaging/default_reading.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <optional>
 #include <stdexcept>
 #include <utility>
@@ -88,6 +89,30 @@ std::string classTheDrumLacks(const SpotReading& r) {
          std::to_string(kMinAreasPerClass) + " of one class";
 }
 
+// The window's small size must be the drum's: the small class's mean area on the whole drum
+// within a factor kSameSize of the window's. Else the window's split falls between other things
+// than the drum's two bead sizes: a JPEG of the enlarged ci render (quality 98) calibrated big
+// >= 18 px and read its compression artefacts as 13 "small beads" of 1.2 px mean (window: 4.0
+// px), 319 big and 13 small where the PNG reads 27 / 292. The small class is bounded on both
+// sides, so its mean tells another kind of area; the big class is open above, and a drum holds
+// bigger highlights than a window (POV-Ray bed: 2.8 px on the window, 5.7 px on the drum).
+// Renders with noise and uneven light keep their small mean within 0.74-1.14 of the window's.
+constexpr double kSameSize = 2.0;
+std::string smallClassOfAnotherSize(const SpotReading& r, const Calibration& window) {
+  double sum = 0;
+  int n = 0;
+  for (const Detection& d : r.detections)
+    if (d.beadClass == BeadClass::Small) sum += d.area_px, ++n;
+  const double drumSmall = sum / n;  // n > 0: classTheDrumLacks
+  if (drumSmall <= kSameSize * window.smallMeanArea_px && window.smallMeanArea_px <= kSameSize * drumSmall) return "";
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "its small class (mean area %.1f px on the window) is not the drum's (%.1f px over its %d small "
+                "areas): the window could not decide the sizes",
+                window.smallMeanArea_px, drumSmall, n);
+  return text;
+}
+
 // checkSpotOptions' message for options out of range (given ones against calibrated ones), or "".
 std::string outOfRange(const SpotOptions& spots) {
   try {
@@ -123,6 +148,7 @@ SpotReading readWithBedCalibration(const GrayImage& gray, const DrumCircle& drum
       r.windowX_px = w->x0;
       r.windowY_px = w->y0;
       refusal = classTheDrumLacks(r);
+      if (refusal.empty()) refusal = smallClassOfAnotherSize(r, w->calibration);
       if (refusal.empty()) return r;
     }
     refusal = "the calibration on " + window + " was not used: " + refusal;

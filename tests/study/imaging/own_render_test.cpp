@@ -9,6 +9,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdio>
+#include <jpeglib.h>
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -185,6 +188,55 @@ TEST(OwnRender, DefaultPhotoOptionsAtThePapersScaleWithCameraImperfections) {
   camera.vignette = 0.4;
   expectCalibratedOnTheBed(
       expectDefaultPipelineReads(publish(0.05, 0.01, "hard_render", camera), "hard_render"));
+}
+
+// The picture saved as a JPEG of `quality` (what a user's tool does with it), beside the PNG.
+fs::path asJpeg(const fs::path& png, int quality) {
+  const render::Image img = render::readImage(png);
+  const fs::path out = fs::path(png).replace_extension(".jpg");
+  std::FILE* f = std::fopen(out.c_str(), "wb");
+  jpeg_compress_struct c;
+  jpeg_error_mgr err;
+  c.err = jpeg_std_error(&err);
+  jpeg_create_compress(&c);
+  jpeg_stdio_dest(&c, f);
+  c.image_width = static_cast<JDIMENSION>(img.width);
+  c.image_height = static_cast<JDIMENSION>(img.height);
+  c.input_components = 3;
+  c.in_color_space = JCS_RGB;
+  jpeg_set_defaults(&c);
+  jpeg_set_quality(&c, quality, TRUE);
+  jpeg_start_compress(&c, TRUE);
+  std::vector<std::uint8_t> row(static_cast<std::size_t>(img.width) * 3);
+  while (c.next_scanline < c.image_height) {
+    for (int x = 0; x < img.width; ++x)
+      for (int k = 0; k < 3; ++k)
+        row[3 * x + k] = img.at(x, static_cast<int>(c.next_scanline))[img.channels >= 3 ? k : 0];
+    JSAMPROW r = row.data();
+    jpeg_write_scanlines(&c, &r, 1);
+  }
+  jpeg_finish_compress(&c);
+  jpeg_destroy_compress(&c);
+  std::fclose(f);
+  return out;
+}
+
+// The same render saved as a quality-98 JPEG: its 8x8-block artefacts gave the window's split
+// (big >= 18 px at threshold 177) 13 "small beads" of 1.2 px on the whole drum, enough for the
+// calibration to be used: 319 big / 13 small where the PNG reads 27 / 292. The drum's small
+// class is now checked against the window's size, and the JPEG reads as its PNG.
+TEST(OwnRender, JpegOfThePublishedRenderReadsAsItsPng) {
+  const Published png = publish(0.015, 0.004, "ci_jpeg");
+  Published jpeg = png;
+  jpeg.file = asJpeg(png.file, 98);
+  expectDefaultPipelineReads(png, "ci_jpeg");
+  const std::string printed = expectDefaultPipelineReads(jpeg, "ci_jpeg");
+  EXPECT_NE(printed.find(": 27 big, 292 small, "), std::string::npos) << printed;
+  EXPECT_NE(printed.find("the calibration on the 150x150 window at (375, 375) was not used: its small class (mean area "
+                         "4.0 px on the window) is not the drum's (1.2 px over its 13 small areas): the window could "
+                         "not decide the sizes"),
+            std::string::npos)
+      << printed;
 }
 
 }  // namespace
