@@ -645,6 +645,9 @@ void readDocument(const std::string& path, FileKind kind, Document& doc, Problem
     if (!e.IsScalar() || !fs::exists(parent)) {
       pr.add(locOf(e, path).str() + ": key 'extends' = " + nodeText(e) + ": file not found (" +
              parent.string() + ")");
+    } else if (const std::string what = notARegularFile(parent.string()); !what.empty()) {
+      throw StudyError(locOf(e, path).str() + ": key 'extends' = " + nodeText(e) + ": is " + what +
+                       ", expected a YAML file (a regular file: a pipe or device could block or never end)");
     } else {
       readDocument(parent.string(), kind, doc, pr, depth + 1);
       doc.file = path;

@@ -136,6 +136,12 @@ int lineNestedDeeperThan(const std::string& text, int levels) {
   return 0;
 }
 
+std::string notARegularFile(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || S_ISREG(st.st_mode)) return "";
+  return fileKindName(st.st_mode);
+}
+
 std::string readStudyFileText(const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) throw StudyError(path + ": cannot read: " + std::strerror(errno));

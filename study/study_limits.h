@@ -35,6 +35,9 @@ constexpr double kMaxBeadsPerBed = 1e8;
 // would block, a device such as /dev/zero would be read without end) or is larger than
 // kMaxStudyFileBytes; returns its text otherwise, read to at most that size.
 std::string readStudyFileText(const std::string& path);
+// "" for a regular file (or one that cannot be looked at: its reader says why), else what it is
+// ("a FIFO (named pipe)", "a character device", ...).
+std::string notARegularFile(const std::string& path);
 
 // YAML nesting (mappings and lists inside each other): a study nests 3 levels; yaml-cpp gives up
 // at a few hundred with "bad file", and a deep file could exhaust its stack.

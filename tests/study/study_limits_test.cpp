@@ -140,8 +140,8 @@ TEST(StudyLimits, DeviceAsExtendsTargetIsRefused) {
   writeText(f, "extends: /dev/zero\n" + kStudy);
   // Was: /dev/zero read until memory ran out.
   EXPECT_EQ(errorWithin20s(f, "/dev/null"),
-            "/dev/zero: is a character device, expected a YAML file (a regular file: a pipe or device could block "
-            "or never end)");
+            f + ":1: key 'extends' = /dev/zero: is a character device, expected a YAML file (a regular file: a pipe "
+                "or device could block or never end)");
   EXPECT_NE(errorOf("/dev/zero").find("character device"), std::string::npos);
 }
 
