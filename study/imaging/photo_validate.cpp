@@ -101,9 +101,8 @@ ScoredPhoto scorePhoto(const render::Image& picture, const PovrayPhoto& photo,
   truthIndices(photo, frame, options, mixing, t);
   t.visibleIndexError = std::abs(t.imageIndex.weightedLacey - t.visibleIndex.weightedLacey);
   t.indexError = std::abs(t.imageIndex.weightedLacey - t.surfaceIndex.weightedLacey);
-  t.indexRelativeError = t.surfaceIndex.weightedLacey > 0 ? t.indexError / t.surfaceIndex.weightedLacey : 0;
-  s.visibleIndexRelativeError =
-      t.visibleIndex.weightedLacey > 0 ? t.visibleIndexError / t.visibleIndex.weightedLacey : 0;
+  t.indexRelativeError = relativeIndexError(t.indexError, t.surfaceIndex.weightedLacey);
+  s.visibleIndexRelativeError = relativeIndexError(t.visibleIndexError, t.visibleIndex.weightedLacey);
   drawSubImages(beads, t.detections, match, t.drum, t.spotsUsed.maskMargin_px, picture.width,
                 picture.height, options.subImages, mixing, t);
   // The camera's own drum circle: the inner rim on the plate's inner face, through the plate.

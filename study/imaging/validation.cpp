@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -295,8 +296,7 @@ PhotoValidation validatePhotoMethod(std::span<const Eigen::Vector3d> position_m,
       analysis::frontLayerMask(position_m, diameter_m, drumLength_m, options.surface);
   for (std::uint8_t in : surfaceLayer) v.surfaceLayerBeads += in;
   v.indexError = std::abs(v.imageIndex.weightedLacey - v.surfaceIndex.weightedLacey);
-  v.indexRelativeError =
-      v.surfaceIndex.weightedLacey > 0 ? v.indexError / v.surfaceIndex.weightedLacey : 0.0;
+  v.indexRelativeError = relativeIndexError(v.indexError, v.surfaceIndex.weightedLacey);
 
   // Random sub-images inside the drum holding at least subImageMinBeads front beads.
   SubImageRule rule;
@@ -335,6 +335,11 @@ render::Image validationFigure(const PhotoValidation& validation) {
     }
   }
   return out;
+}
+
+double relativeIndexError(double error, double truth) {
+  if (std::isnan(error) || std::isnan(truth)) return std::numeric_limits<double>::quiet_NaN();
+  return truth > 0 ? error / truth : 0.0;
 }
 
 }  // namespace drumseg::imaging

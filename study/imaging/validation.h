@@ -84,7 +84,7 @@ struct PhotoValidation {
   analysis::MixingResult visibleIndex;
   double visibleIndexError = 0;         // |M_image - M_visible|
   double indexError = 0;                // |M_image - M_surface|, weighted Lacey
-  double indexRelativeError = 0;        // indexError / M_surface
+  double indexRelativeError = 0;        // indexError / M_surface (relativeIndexError)
   // The random sub-images (paper: 19 of 150x150 px), totals over them.
   int subImagesUsed = 0;
   RecognitionCounts subImageTotals;
@@ -149,6 +149,10 @@ enum class WindowRank { Covered, Texture };
 CalibrationWindow calibrateOnBedWindow(const GrayImage& gray, const DrumCircle& drum, int size,
                                        const SpotOptions& base,
                                        WindowRank rank = WindowRank::Covered);
+
+// error / truth; 0 where the truth is 0 and NaN where either is undefined (an index with no
+// qualifying cell), never 0 for an index that could not be compared.
+double relativeIndexError(double error, double truth);
 
 // position_m: 3D centres (z along the drum axis, front plate at +drumLength_m / 2); diameter_m;
 // isSmall: 1 for the small species. Throws std::invalid_argument for mismatched sizes or when

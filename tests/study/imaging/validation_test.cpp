@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "tests/study/imaging/test_beds.h"
 
 namespace {
@@ -142,3 +145,12 @@ TEST(PhotoValidation, RefusesMismatchedInput) {
 }
 
 }  // namespace
+
+// An index that could not be computed gives an undefined relative error, not 0 (a perfect score).
+TEST(Validation, RelativeErrorOfAnUndefinedIndexIsUndefined) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(std::isnan(drumseg::imaging::relativeIndexError(nan, 0.1)));
+  EXPECT_TRUE(std::isnan(drumseg::imaging::relativeIndexError(0.01, nan)));
+  EXPECT_DOUBLE_EQ(drumseg::imaging::relativeIndexError(0.01, 0.1), 0.1);
+  EXPECT_EQ(drumseg::imaging::relativeIndexError(0.01, 0.0), 0.0);
+}
