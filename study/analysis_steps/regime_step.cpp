@@ -55,7 +55,8 @@ class RegimeStep : public AnalysisStep {
   }
 
   void finish(const AnalysisContext& ctx, RunAnalysis& out) override {
-    if (ctx.reader.hasVelocity()) {
+    // One frame is the bed before rotation (a run of no step): no flow to classify.
+    if (ctx.reader.hasVelocity() && ctx.frames >= 2) {
       out.regime = an::classifyRegime(out.regimeFrames, ctx.omega_radps);
     } else {
       out.regime.regime = "unknown";

@@ -15,7 +15,7 @@ namespace {
 using testing::ScratchDir;
 
 // Four beads resting in the lower half of a 20 mm drum, two frames.
-std::string writeRun(const ScratchDir& d, const std::vector<std::uint8_t>& species) {
+std::string writeRun(const ScratchDir& d, const std::vector<std::uint8_t>& species, std::size_t frames = 2) {
   RunMeta m;
   // std::string(...) rather than a literal: g++ 12 warns falsely (-Wrestrict) on that assignment.
   m.runId = std::string("r-1");
@@ -35,7 +35,7 @@ std::string writeRun(const ScratchDir& d, const std::vector<std::uint8_t>& speci
   Provenance p;
   p.threads = 1;
   const std::string path = d.file("run.h5");
-  writeRunFile(path, m, p, 2, [](std::size_t i, FrameRecord& r) {
+  writeRunFile(path, m, p, frames, [](std::size_t i, FrameRecord& r) {
     r.step = static_cast<std::int64_t>(i) * 1000;
     r.time_s = static_cast<double>(i) * 3.75;  // half a revolution at 8 rpm
     r.revolutions = 0.5 * static_cast<double>(i);
@@ -155,6 +155,20 @@ TEST(Analyze, RunTooShortForASteadyStateSaysSo) {
   EXPECT_NE(log.str().find("analyze: the run is too short for a steady state: 0.5 revolutions in 2 frames, fewer "
                            "than analysis.steady_state_revolutions = 3; its steady-state numbers (from revolution "
                            "0.5) are those of a transient"),
+            std::string::npos)
+      << log.str();
+}
+
+// A run.h5 of one frame (a run of no step, which plan now refuses: run.revolutions 1e-9): no
+// steady state and no regime. Was: its frame analysed as a steady state with a regime.
+TEST(Analyze, SingleFrameRunHasNoRegime) {
+  ScratchDir d("analyze_one_frame");
+  const std::string run = writeRun(d, {0, 0, 1, 1}, 1);
+  std::ostringstream log;
+  const RunAnalysis a = analyzeRun(run, AnalysisSettings{}, d.path() / "a", log);
+  EXPECT_EQ(a.summary.regime, "unknown");
+  EXPECT_TRUE(std::isnan(a.summary.steadyStateRevolutions));
+  EXPECT_NE(log.str().find("analyze: the run is too short for a steady state: 0 revolutions in 1 frame, "),
             std::string::npos)
       << log.str();
 }
