@@ -1,7 +1,6 @@
 #include "study/imaging/default_reading.h"
 
 #include <algorithm>
-#include <cstdio>
 #include <optional>
 #include <stdexcept>
 #include <utility>
@@ -40,21 +39,31 @@ std::string windowName(int x0, int y0, int size) {
 // sizes. Where the areas do not
 // form two sizes, or split at or below the paper's boundary (SpotOptions, 9 px), that boundary
 // stays. Returns how the boundary was chosen.
-std::string splitClassesOnTheWholeDrum(const GrayImage& gray, const DrumCircle& drum,
-                                       SpotOptions& spots, bool setSmallMinArea) {
+namespace {
+
+// The areas of the drum's bright spots at `spots.threshold` that peak in the upper half between
+// the threshold and the brightest peak. Highlights are the brightest things in a bead photo (the
+// paper's lamp saturates them); noise that just crosses the threshold on a bead's body would
+// form a third, tiny size.
+std::vector<int> brightestAreas(const GrayImage& gray, const DrumCircle& drum, const SpotOptions& spots) {
   SpotOptions all = spots;
   all.smallMinArea_px = 1;
   all.bigMinArea_px = 2;
   const std::vector<Detection> found = detectBrightSpots(gray, drum, all);
-  // Highlights are the brightest things in a bead photo (the paper's lamp saturates them); noise
-  // that just crosses the threshold on a bead's body would form a third, tiny size. The split
-  // uses the areas peaking in the upper half between the threshold and the brightest peak.
   int brightest = 0;
   for (const Detection& d : found) brightest = std::max(brightest, d.peakGray);
   std::vector<int> areas;
   for (const Detection& d : found) {
     if (2 * d.peakGray >= spots.threshold + brightest) areas.push_back(d.area_px);
   }
+  return areas;
+}
+
+}  // namespace
+
+std::string splitClassesOnTheWholeDrum(const GrayImage& gray, const DrumCircle& drum,
+                                       SpotOptions& spots, bool setSmallMinArea) {
+  const std::vector<int> areas = brightestAreas(gray, drum, spots);
   try {
     const AreaClasses c = splitAreaClasses(areas, "", "");
     // Never below the paper's boundary: at its 5.76 px/mm or finer a smaller highlight is a
@@ -89,28 +98,30 @@ std::string classTheDrumLacks(const SpotReading& r) {
          std::to_string(kMinAreasPerClass) + " of one class";
 }
 
-// The window's small size must be the drum's: the small class's mean area on the whole drum
-// within a factor kSameSize of the window's. Else the window's split falls between other things
-// than the drum's two bead sizes: a JPEG of the enlarged ci render (quality 98) calibrated big
-// >= 18 px and read its compression artefacts as 13 "small beads" of 1.2 px mean (window: 4.0
-// px), 319 big and 13 small where the PNG reads 27 / 292. The small class is bounded on both
-// sides, so its mean tells another kind of area; the big class is open above, and a drum holds
-// bigger highlights than a window (POV-Ray bed: 2.8 px on the window, 5.7 px on the drum).
-// Renders with noise and uneven light keep their small mean within 0.74-1.14 of the window's.
-constexpr double kSameSize = 2.0;
-std::string smallClassOfAnotherSize(const SpotReading& r, const Calibration& window) {
-  double sum = 0;
-  int n = 0;
-  for (const Detection& d : r.detections)
-    if (d.beadClass == BeadClass::Small) sum += d.area_px, ++n;
-  const double drumSmall = sum / n;  // n > 0: classTheDrumLacks
-  if (drumSmall <= kSameSize * window.smallMeanArea_px && window.smallMeanArea_px <= kSameSize * drumSmall) return "";
-  char text[256];
-  std::snprintf(text, sizeof text,
-                "its small class (mean area %.1f px on the window) is not the drum's (%.1f px over its %d small "
-                "areas): the window could not decide the sizes",
-                window.smallMeanArea_px, drumSmall, n);
-  return text;
+// The window's boundary must be the drum's where the drum's brightest areas say clearly where
+// theirs is (two sizes of kMinAreasPerClass areas or more each): more than kApart times apart,
+// the window's split fell between other things than the two bead sizes. A quality-98 JPEG of
+// the ci study's photo_like_render.png calibrated big >= 18 px on its window (its compression
+// specks as the small size) and read 311 big / 14 small, where the drum's highlights split at
+// 154 px and the PNG reads 49 / 262. Calibrations that read right stay within 1.25 of the drum's
+// split on the renders (OwnRender.*) and within 2.5 on POV-Ray's 1-6 px highlights (2 px against
+// 5 px); where the drum's split is not clear (a handful of beads: 19 and 1) nothing is compared.
+constexpr double kApart = 4.0;
+std::string boundaryNotTheDrums(const GrayImage& gray, const DrumCircle& drum, const SpotOptions& spots) {
+  AreaClasses c;
+  try {
+    c = splitAreaClasses(brightestAreas(gray, drum, spots), "", "");
+  } catch (const std::exception&) {
+    return "";  // no two sizes on the drum: nothing to compare with
+  }
+  const int big = c.areas - c.smallAreas;
+  if (c.smallAreas < kMinAreasPerClass || big < kMinAreasPerClass) return "";
+  const double window = spots.bigMinArea_px, drumSplit = c.bigMinArea_px;
+  if (drumSplit <= kApart * window && window <= kApart * drumSplit) return "";
+  return "its big >= " + std::to_string(spots.bigMinArea_px) + " px at threshold " + std::to_string(spots.threshold) +
+         " is not the drum's boundary (its " + std::to_string(c.areas) + " brightest areas split at " +
+         std::to_string(c.bigMinArea_px) + " px, " + std::to_string(c.smallAreas) + " small and " +
+         std::to_string(big) + " big): the window could not decide the sizes";
 }
 
 // checkSpotOptions' message for options out of range (given ones against calibrated ones), or "".
@@ -148,7 +159,7 @@ SpotReading readWithBedCalibration(const GrayImage& gray, const DrumCircle& drum
       r.windowX_px = w->x0;
       r.windowY_px = w->y0;
       refusal = classTheDrumLacks(r);
-      if (refusal.empty()) refusal = smallClassOfAnotherSize(r, w->calibration);
+      if (refusal.empty()) refusal = boundaryNotTheDrums(gray, drum, spots);
       if (refusal.empty()) return r;
     }
     refusal = "the calibration on " + window + " was not used: " + refusal;

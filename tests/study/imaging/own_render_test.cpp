@@ -223,8 +223,8 @@ fs::path asJpeg(const fs::path& png, int quality) {
 
 // The same render saved as a quality-98 JPEG: its 8x8-block artefacts gave the window's split
 // (big >= 18 px at threshold 177) 13 "small beads" of 1.2 px on the whole drum, enough for the
-// calibration to be used: 319 big / 13 small where the PNG reads 27 / 292. The drum's small
-// class is now checked against the window's size, and the JPEG reads as its PNG.
+// calibration to be used: 319 big / 13 small where the PNG reads 27 / 292. The window's
+// boundary is now checked against the drum's own split, and the JPEG reads as its PNG.
 TEST(OwnRender, JpegOfThePublishedRenderReadsAsItsPng) {
   const Published png = publish(0.015, 0.004, "ci_jpeg");
   Published jpeg = png;
@@ -232,11 +232,36 @@ TEST(OwnRender, JpegOfThePublishedRenderReadsAsItsPng) {
   expectDefaultPipelineReads(png, "ci_jpeg");
   const std::string printed = expectDefaultPipelineReads(jpeg, "ci_jpeg");
   EXPECT_NE(printed.find(": 27 big, 292 small, "), std::string::npos) << printed;
-  EXPECT_NE(printed.find("the calibration on the 150x150 window at (375, 375) was not used: its small class (mean area "
-                         "4.0 px on the window) is not the drum's (1.2 px over its 13 small areas): the window could "
-                         "not decide the sizes"),
+  EXPECT_NE(printed.find("the calibration on the 150x150 window at (375, 375) was not used: its big >= 18 px at "
+                         "threshold 177 is not the drum's boundary (its 319 brightest areas split at 160 px, 292 small "
+                         "and 27 big): the window could not decide the sizes"),
             std::string::npos)
       << printed;
+}
+
+// The project's own figures/photo_like_render.png of studies/ci.yaml (from the end-to-end test's
+// run, kept in data/) saved as a quality-98 JPEG: it read 311 big / 14 small (the window
+// calibrated big >= 18 px, its compression specks as the small size) where the PNG reads 49 /
+// 262. Now the window's boundary is refused as not the drum's, and the JPEG reads within the
+// PNG's counts.
+TEST(OwnRender, JpegOfTheCiStudysPhotoLikeRenderReadsWithinThePngsCounts) {
+  const fs::path png = scratch() / "ci_photo_like_render.png";
+  fs::copy_file(fs::path(DRUMSEG_SOURCE_DIR) / "tests/study/imaging/data/ci_photo_like_render.png", png,
+                fs::copy_options::overwrite_existing);
+  const fs::path jpg = asJpeg(png, 98);
+  auto photoLine = [](const fs::path& file) {
+    ::testing::internal::CaptureStdout();
+    imaging::photoCommand({file.string(), "--out", (scratch() / "ci_plr_out").string()});
+    return ::testing::internal::GetCapturedStdout();
+  };
+  const std::string fromPng = photoLine(png), fromJpg = photoLine(jpg);
+  EXPECT_NE(fromPng.find(": 49 big, 262 small, "), std::string::npos) << fromPng;
+  EXPECT_NE(fromJpg.find(": 47 big, 261 small, "), std::string::npos) << fromJpg;
+  EXPECT_NE(fromJpg.find("the calibration on the 150x150 window at (675, 225) was not used: its big >= 18 px at "
+                         "threshold 176 is not the drum's boundary (its 308 brightest areas split at 154 px, 259 small "
+                         "and 49 big): the window could not decide the sizes"),
+            std::string::npos)
+      << fromJpg;
 }
 
 }  // namespace
