@@ -268,6 +268,18 @@ fs::path bedFilePath(const fs::path& outDir, const std::string& bedId) { return 
 
 namespace {
 
+// "settled " when the kinetic energy fell to the threshold; when the time cap ended settling
+// first, says so, with the numbers, rather than "settled".
+std::string settlingOutcome(const FillReport& rep, const FillParams& fill) {
+  if (rep.finalKineticEnergy_J <= fill.settleKineticEnergy_J) return "settled ";
+  std::ostringstream s;
+  s << "NOT settled: the time cap fill.max_settle_time_s = " << fill.maxSettleTime_s
+    << " s per phase ended settling with a kinetic energy of " << rep.finalKineticEnergy_J
+    << " J per bead, above fill.settle_kinetic_energy_J = " << fill.settleKineticEnergy_J
+    << " (raise the cap to settle the bed); ";
+  return s.str();
+}
+
 // Fills and settles the bed of `spec` and writes it to `bedPath`.
 void settleBed(const RunSpec& spec, const fs::path& bedPath, RunLog& log) {
   const auto [nBig, nSmall] = beadCounts(spec.sim, spec.fill);
@@ -281,7 +293,7 @@ void settleBed(const RunSpec& spec, const fs::path& bedPath, RunLog& log) {
   BedFile bed{spec.bedId, engineVersion(), rep, sim.stepCount(), sim.checkpoint()};
   writeBedFile(bedPath.string(), bed);
   std::ostringstream s;
-  s << "bed " << spec.bedId << ": settled " << rep.nBig << " big + " << rep.nSmall << " small in "
+  s << "bed " << spec.bedId << ": " << settlingOutcome(rep, spec.fill) << rep.nBig << " big + " << rep.nSmall << " small in "
     << rep.settleTime_s << " s simulated ("
     << std::llround(rep.settleTime_s / spec.sim.integration.dt_s)  // levelling restarts the step count
     << " steps, " << wall << " s wall); fill fraction "
@@ -375,9 +387,20 @@ bool usableCheckpoint(const RunContext& run, std::size_t beads, Checkpoint& c) {
 bool resumeFromCheckpoint(RunContext& run, Simulation& sim, std::size_t beads) {
   const std::string& id = run.spec.id;
   Checkpoint c;
+  if (checkpointFormat(readAll(run.paths.checkpoint)) == 1) {
+    run.log.line("run " + id + ": checkpoint " + run.paths.checkpoint.string() +
+                 " is of format 1 (drumseg before the journal had checksums): its frames cannot be checked; "
+                 "starting again from the bed");
+    return false;
+  }
   if (!usableCheckpoint(run, beads, c)) {
     run.log.line("run " + id + ": checkpoint " + run.paths.checkpoint.string() +
                  " is unusable (corrupt or its frames are missing); starting again from the bed");
+    return false;
+  }
+  // A flipped bit in a frame the checkpoint keeps would go into run.h5 unseen.
+  if (const std::string damage = firstDamagedFrame(run.paths.journal, beads, c.frames); !damage.empty()) {
+    run.log.line("run " + id + ": " + damage + "; starting again from the bed");
     return false;
   }
   try {

@@ -178,6 +178,17 @@ SpotReading readBeads(const GrayImage& gray, const DrumCircle& drum, const Argum
   return detectWith(gray, drum, spots, origin);
 }
 
+// An index that could not be computed is an empty field, never 0 ("perfectly mixed").
+std::string indexField(double v) { return std::isnan(v) ? std::string() : fmt(v); }
+
+// Why the image gives no mixing index.
+std::string whyNoIndex(int nBig, int nSmall, const ImageMixingOptions& mixing) {
+  if (nBig + nSmall == 0) return "no bead detected: check the photo, --drum and --threshold";
+  if (nBig == 0) return "every bead read as small: check --big-area";
+  if (nSmall == 0) return "every bead read as big: check --small-area and --big-area";
+  return "no grid cell holds --min-occupancy " + fmt(mixing.grid.minOccupancy) + " equivalent small beads";
+}
+
 // Writes <stem>_detections.csv, <stem>_index.csv and <stem>_annotated.png into `out`, prints
 // the image's line and returns its photo_summary.csv row.
 std::string writeResults(const fs::path& file, const render::Image& image,
@@ -201,13 +212,15 @@ std::string writeResults(const fs::path& file, const render::Image& image,
       file.string(), {std::to_string(image.width), std::to_string(image.height), fmt(drum.centreX_px),
                       fmt(drum.centreY_px), fmt(drum.radius_px), std::to_string(spots.threshold),
                       std::to_string(spots.smallMinArea_px), std::to_string(spots.bigMinArea_px),
-                      std::to_string(nBig), std::to_string(nSmall), fmt(index.weightedLacey),
-                      fmt(index.lacey), fmt(index.smallFraction), std::to_string(index.cellsUsed)});
+                      std::to_string(nBig), std::to_string(nSmall), indexField(index.weightedLacey),
+                      indexField(index.lacey), indexField(index.smallFraction), std::to_string(index.cellsUsed)});
   writeText(out / (stem + "_index.csv"), kPhotoSummaryHeader + row);
   render::writePng(annotate(image, detections, drum), out / (stem + "_annotated.png"));
-  std::cout << file.string() << ": " << nBig << " big, " << nSmall
-            << " small, weighted Lacey M = " << fmt(index.weightedLacey) << " (Lacey "
-            << fmt(index.lacey) << ", " << index.cellsUsed << " cells, threshold "
+  std::cout << file.string() << ": " << nBig << " big, " << nSmall << " small, weighted Lacey M "
+            << (std::isnan(index.weightedLacey)
+                    ? "undefined (" + whyNoIndex(nBig, nSmall, mixing) + "; empty in the CSV)"
+                    : "= " + fmt(index.weightedLacey))
+            << " (Lacey " << (std::isnan(index.lacey) ? "undefined" : fmt(index.lacey)) << ", " << index.cellsUsed << " cells, threshold "
             << spots.threshold << ", big >= " << spots.bigMinArea_px << " px " << reading.origin
             << ")\n";
   return row;

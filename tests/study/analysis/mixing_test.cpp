@@ -151,8 +151,14 @@ TEST(Mixing, RejectsBadInput) {
   bed.add({0.0, -0.05}, 1e-3, true);
   EXPECT_THROW(mixingIndex(bed.xy, bed.diameter_m, bed.isSmall, -0.1, 1e-3, {}),
                std::invalid_argument);
-  EXPECT_THROW(mixingIndex(bed.xy, bed.diameter_m, bed.isSmall, 0.1, 0.0, {}),
-               std::invalid_argument);
+  // Named as the study names it (was "dSmallRef_m = 0").
+  try {
+    mixingIndex(bed.xy, bed.diameter_m, bed.isSmall, 0.1, 0.0, {});
+    FAIL() << "a reference diameter of 0 was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "mixingIndex: the mean small-bead diameter (m, between beads.small.d_min_m and "
+                                     "beads.small.d_max_m) = 0, must be finite and > 0");
+  }
   EXPECT_THROW(mixingIndex(bed.xy, bed.diameter_m, bed.isSmall, 0.1, 1e-3, {0.0, 10.0}),
                std::invalid_argument);
   // 1e-12 m cells would be 2e11 across: the cell count overflowed an int.
@@ -172,12 +178,17 @@ TEST(Mixing, RejectsBadInput) {
   }
   std::vector<double> shortD = {1e-3};
   EXPECT_THROW(mixingIndex(bed.xy, shortD, bed.isSmall, 0.1, 1e-3, {}), std::invalid_argument);
-  // No used cell: zeros and an undefined classical index.
+  // No used cell: every index undefined (was M = 0, "perfectly mixed").
   Bed one;
   one.add({0.0, -0.05}, 1e-3, true);
   const MixingResult r = mixingIndex(one.xy, one.diameter_m, one.isSmall, 0.1, 1e-3, {});
   EXPECT_EQ(r.cellsUsed, 0);
   EXPECT_TRUE(std::isnan(r.lacey));
+  EXPECT_TRUE(std::isnan(r.weightedLacey));
+  EXPECT_TRUE(std::isnan(r.smallFraction));
+  const GridMixing g = mixingOverOffsets(one.xy, one.diameter_m, one.isSmall, 0.1, 1e-3, {});
+  EXPECT_TRUE(std::isnan(g.mean));
+  EXPECT_TRUE(std::isnan(g.spread));
 }
 
 // A deterministic bed (no library distribution, whose output is implementation-defined):
