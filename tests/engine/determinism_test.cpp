@@ -11,6 +11,7 @@
 namespace drumseg {
 namespace {
 
+using testing::sameBits;
 using testing::stateOf;
 using testing::testParams;
 
@@ -22,14 +23,6 @@ Simulation scene(int threads) {
   Simulation sim(p);
   testing::dropBeads(sim, 11, 400, 0.011, [](std::size_t k) { return k % 3 ? 0.43e-3 : 0.9e-3; });
   return sim;
-}
-
-bool sameBits(const FrameState& a, const FrameState& b) {
-  auto eq = [](const auto& x, const auto& y) {
-    return x.size() == y.size() && std::memcmp(x.data(), y.data(), sizeof(x[0]) * x.size()) == 0;
-  };
-  return eq(a.position, b.position) && eq(a.velocity, b.velocity) &&
-         eq(a.angularVelocity, b.angularVelocity) && eq(a.radius_m, b.radius_m);
 }
 
 TEST(Determinism, RestartFromCheckpointIsBitwiseIdentical) {

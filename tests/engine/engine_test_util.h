@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -32,6 +33,15 @@ inline FrameState stateOf(const Simulation& sim) {
   FrameState s;
   sim.copyState(s);
   return s;
+}
+
+// Every position, velocity, spin and radius the same to the bit.
+inline bool sameBits(const FrameState& a, const FrameState& b) {
+  auto eq = [](const auto& x, const auto& y) {
+    return x.size() == y.size() && std::memcmp(x.data(), y.data(), sizeof(x[0]) * x.size()) == 0;
+  };
+  return eq(a.position, b.position) && eq(a.velocity, b.velocity) && eq(a.angularVelocity, b.angularVelocity) &&
+         eq(a.radius_m, b.radius_m);
 }
 
 // Drops `count` beads at random positions without overlap: x, y within +-halfWidth_m and inside

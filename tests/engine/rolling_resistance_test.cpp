@@ -25,6 +25,7 @@
 namespace drumseg {
 namespace {
 
+using testing::sameBits;
 using testing::sphereMass;
 using testing::stateOf;
 using testing::testParams;
@@ -213,13 +214,6 @@ Simulation beads(int threads) {
   Simulation sim(p);
   testing::dropBeads(sim, 11, 400, 0.011, [](std::size_t k) { return k % 3 ? 0.43e-3 : 0.9e-3; });
   return sim;
-}
-
-bool sameBits(const FrameState& a, const FrameState& b) {
-  auto eq = [](const auto& x, const auto& y) {
-    return x.size() == y.size() && std::memcmp(x.data(), y.data(), sizeof(x[0]) * x.size()) == 0;
-  };
-  return eq(a.position, b.position) && eq(a.velocity, b.velocity) && eq(a.angularVelocity, b.angularVelocity);
 }
 
 TEST(RollingResistance, SameBitsOnOneToFiveThreadsAndAcrossARestore) {
