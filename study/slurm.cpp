@@ -93,9 +93,11 @@ std::string runsScript(const ScriptPaths& p, int cpus) {
 }
 
 std::string figuresScript(const ScriptPaths& p, int cpus) {
+  // The table is for the job's log: status exits 1 when squeue cannot be reached, which must
+  // not mark a job whose figures were made as failed.
   return header(p, "the analyses and the figure set, then the status table") + makeCommand(p, "figures", cpus) +
          shellWord(p.drumseg.string()) + " status " + shellWord(p.studyFile.string()) + " --out " +
-         shellWord(p.outDir.string()) + "\n";
+         shellWord(p.outDir.string()) + " || true\n";
 }
 
 std::vector<std::string> sbatchArgs(const ScriptPaths& p, const Options& o, const Submission& s) {

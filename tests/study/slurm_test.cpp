@@ -93,6 +93,25 @@ TEST(Slurm, ArrayTaskRunsTheRunOnItsLineOfTheIndex) {
   EXPECT_NE(shell("SLURM_ARRAY_TASK_ID=3 bash " + sl::shellWord(script) + " " + sl::shellWord(index) + " 2>/dev/null"), 0);
 }
 
+// The figures job ends with the status table; an unreachable squeue (status exits 1) must not
+// mark a job whose figures were made as failed, while a failed figure target still does.
+TEST(Slurm, FiguresJobSucceedsWhenOnlyTheStatusTableFails) {
+  ScratchDir d("slurm_figures");
+  const sl::ScriptPaths p = paths(d.path());
+  fs::create_directories(p.drumseg.parent_path());
+  fs::create_directories(p.outDir);
+  writeText(p.drumseg.string(), "#!/bin/sh\n[ \"$1\" = status ] && { echo 'Slurm not reachable' >&2; exit 1; }\nexit 0\n");
+  fs::permissions(p.drumseg, fs::perms::owner_all);
+  writeText((p.outDir / "study.mk").string(), "figures:\n\ttouch made\n");
+  const std::string script = d.file("figures.sbatch");
+  writeText(script, sl::figuresScript(p, 2));
+  const std::string cd = "cd " + sl::shellWord(p.outDir.string()) + " && ";
+  EXPECT_EQ(shell(cd + "bash " + sl::shellWord(script) + " 2>/dev/null"), 0);
+  EXPECT_TRUE(fs::exists(p.outDir / "made"));
+  writeText((p.outDir / "study.mk").string(), "figures:\n\tfalse\n");
+  EXPECT_NE(shell(cd + "bash " + sl::shellWord(script) + " >/dev/null 2>&1"), 0);
+}
+
 TEST(Slurm, SqueueLinesAndPendingRangesAreRead) {
   const auto q = sl::parseSqueue("12_0 RUNNING\n12_[2-4,7%2] PENDING\n13 PENDING\n\n14_1 COMPLETED\n");
   EXPECT_EQ(q.at("12_0"), "RUNNING");
