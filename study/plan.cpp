@@ -211,7 +211,8 @@ PlanResult planStudy(const std::string& studyPath, const fs::path& outDirIn, con
   res.study = loadStudy(studyPath);  // throws before anything is written
   const StudySpec& st = res.study;
   const fs::path outDir = fs::absolute(outDirIn).lexically_normal();
-  requireSafePath("--out", outDir.string());  // study.mk and the Slurm scripts name it
+  // study.mk and the Slurm scripts name it; without --out it is out/ and the study file's name.
+  requireSafePath("the output folder (--out, by default out/<study file name>)", outDir.string());
   fs::create_directories(outDirIn);
   res.outDir = outDir;
   auto note = [&](const fs::path& p, const std::string& text) {

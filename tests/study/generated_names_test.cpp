@@ -78,7 +78,10 @@ TEST(GeneratedNames, PlanRefusesOutFoldersMakeOrTheShellWouldRead) {
                {"sec/my study", "character ' ' (a space) (position "}};
   for (const auto& c : cases) {
     const std::string e = planError(d.file("tiny.yaml"), d.path() / c.out);
-    EXPECT_NE(e.find("--out " + (d.path() / c.out).string() + ": " + c.named), std::string::npos) << e;
+    EXPECT_NE(e.find("the output folder (--out, by default out/<study file name>) " + (d.path() / c.out).string() + ": " +
+                     c.named),
+              std::string::npos)
+        << e;
     EXPECT_NE(e.find("may hold only A-Z a-z 0-9 . _ - + , @ / (make cannot quote"), std::string::npos) << e;
   }
   EXPECT_FALSE(fs::exists(d.path() / "sec"));  // refused before anything is written
