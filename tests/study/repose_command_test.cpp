@@ -48,11 +48,14 @@ std::string lammpsDump(const Bed& bed) {
   return s.str();
 }
 
+// reposeCommand's standard output; std::cout is given back even when it throws.
 std::string run(const std::vector<std::string>& args, int& rc) {
   std::ostringstream out;
-  std::streambuf* old = std::cout.rdbuf(out.rdbuf());
+  struct Restore {
+    std::streambuf* old;
+    ~Restore() { std::cout.rdbuf(old); }
+  } restore{std::cout.rdbuf(out.rdbuf())};
   rc = reposeCommand(args);
-  std::cout.rdbuf(old);
   return out.str();
 }
 
