@@ -11,11 +11,12 @@
 // the k_t of a contact (the spring's energy; the kernels take it from ContactForce::kt), and
 // tangentialStiffness(params, pairType), the largest k_t of a pair type (the time-step rule).
 //
-// A rolling sub-model: kName, History (with a HistoryLayout, contact_law.h),
-// kHistoryWidth, kHistorySwap, hasSpring, couple<Branchless>(p, f, h) (reads f.normal and f.kt,
-// writes the couple f.mx, f.my, f.mz and its history h) and, with a spring, energy(kt, h). Adding one: a type (rolling_resistance.h has two) and one line,
-// DRUMSEG_REGISTER_ROLLING(Base, Rolling), per base law it goes with (tests/engine/
-// toy_rolling_test.cpp does exactly that); the built-in pairs are listed in rolling_laws.cpp.
+// A rolling sub-model: kName, History (with a HistoryLayout, contact_law.h), kHistoryWidth,
+// kHistorySwap, hasSpring, couple<Branchless>(p, f, h) (reads f.normal and f.kt, writes the
+// couple f.mx, f.my, f.mz and its history h) and, with a spring, energy(kt, h). Adding one: a
+// type (rolling_resistance.h has two) and one line, DRUMSEG_REGISTER_ROLLING(Base, Rolling), per
+// base law it goes with (tests/engine/toy_rolling_test.cpp does exactly that); the built-in
+// pairs are listed in rolling_laws.cpp.
 #pragma once
 
 #include <algorithm>
