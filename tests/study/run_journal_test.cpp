@@ -14,19 +14,11 @@
 namespace drumseg::study {
 namespace {
 
+using testing::kTinyStudy;
 using testing::ScratchDir;
 using testing::readText;
 using testing::writeText;
 
-// A few hundred beads, 0.3 revolutions at 30 rpm: 7 frames, checkpoints every 2.
-const char* kTiny =
-    "study: tiny\n"
-    "drum: {radius_m: 0.008, length_m: 0.003}\n"
-    "integration: {threads: 1, max_overlap_fraction: 0.5}\n"
-    "fill: {seed: 3, max_settle_time_s: 0.3}\n"
-    "run: {revolutions: 0.3, frames_per_revolution: 20, checkpoint_every_revolutions: 0.1}\n"
-    "matrix:\n"
-    "  drum.rpm: [30]\n";
 
 // A planned run stopped after 4 frames (its checkpoint at frame 2 keeps frames 0-2).
 struct StoppedRun {
@@ -37,7 +29,7 @@ struct StoppedRun {
   std::ostringstream log;
   RunOptions options;
   StoppedRun() {
-    writeText(dir.file("tiny.yaml"), kTiny);
+    writeText(dir.file("tiny.yaml"), kTinyStudy);
     PlanOptions p;
     p.calibrate = 0;
     p.drumsegPath = "/bin/false";

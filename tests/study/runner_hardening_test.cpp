@@ -23,19 +23,13 @@ namespace drumseg::study {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::kTinyStudy;
 using testing::ScratchDir;
+using testing::Shell;
+using testing::shellOutput;
 using testing::readText;
 using testing::writeText;
 
-// The tiny drum of runner_test.cpp: a few hundred beads, 0.3 revolutions at 30 rpm.
-const char* kTiny =
-    "study: tiny\n"
-    "drum: {radius_m: 0.008, length_m: 0.003}\n"
-    "integration: {threads: 1, max_overlap_fraction: 0.5}\n"
-    "fill: {seed: 3, max_settle_time_s: 0.3}\n"
-    "run: {revolutions: 0.3, frames_per_revolution: 20, checkpoint_every_revolutions: 0.1}\n"
-    "matrix:\n"
-    "  drum.rpm: [30]\n";
 
 const fs::path kDrumseg = fs::path(DRUMSEG_BINARY_DIR) / "drumseg";
 
@@ -46,20 +40,6 @@ PlanResult planTiny(const ScratchDir& d, const std::string& out, std::ostream& l
   return planStudy(d.file("tiny.yaml"), d.path() / out, opt, log);
 }
 
-struct Shell {
-  int rc = -1;
-  std::string out;  // stdout and stderr
-};
-Shell shell(const std::string& command) {
-  Shell s;
-  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
-  if (!p) return s;
-  char buf[4096];
-  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) s.out.append(buf, n);
-  const int status = ::pclose(p);
-  s.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return s;
-}
 
 std::vector<std::string> tmpFilesIn(const fs::path& dir) {
   std::vector<std::string> out;
@@ -96,9 +76,9 @@ class TmpfsMount {
 // non-root user runs it as itself.
 TEST(RunnerErrors, ReadOnlyRunFolderReportsPermissionDeniedWithThePath) {
   const std::string asUser = ::geteuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : "";
-  if (!asUser.empty() && shell(asUser + "true").rc != 0) GTEST_SKIP() << "setpriv cannot switch to uid 65534 here";
+  if (!asUser.empty() && shellOutput(asUser + "true").rc != 0) GTEST_SKIP() << "setpriv cannot switch to uid 65534 here";
   ScratchDir d("readonly");
-  writeText(d.file("tiny.yaml"), kTiny);
+  writeText(d.file("tiny.yaml"), kTinyStudy);
   std::ostringstream log;
   const PlanResult p = planTiny(d, "o", log);
   const RunSpec& run = p.study.runs[0];
@@ -110,7 +90,7 @@ TEST(RunnerErrors, ReadOnlyRunFolderReportsPermissionDeniedWithThePath) {
   writeText((dir / "log.txt").string(), "");
   fs::permissions(dir / "log.txt", fs::perms(0666));
   fs::permissions(dir, fs::perms(0555));
-  const Shell a = shell(command);
+  const Shell a = shellOutput(command);
   EXPECT_EQ(a.rc, 1) << a.out;
   EXPECT_NE(a.out.find("cannot create " + (dir / "frames.journal").string() + ": Permission denied"),
             std::string::npos) << a.out;
@@ -120,7 +100,7 @@ TEST(RunnerErrors, ReadOnlyRunFolderReportsPermissionDeniedWithThePath) {
 
   // Nor the log: that is the first.
   fs::remove(dir / "log.txt");
-  const Shell b = shell(command);
+  const Shell b = shellOutput(command);
   EXPECT_EQ(b.rc, 1) << b.out;
   EXPECT_NE(b.out.find("cannot append to " + (dir / "log.txt").string() + ": Permission denied"),
             std::string::npos) << b.out;
@@ -148,7 +128,7 @@ TEST(TextFile, FailedWriteRemovesItsTmpAndNamesTheReason) {
 // a 64 KiB tmpfs (needs root to mount): the journal's frames (~10 KiB each) fill it.
 TEST(RunnerErrors, DiskFullIsAFailureWithItsReasonAndLeavesNoTmpFiles) {
   ScratchDir d("diskfull");
-  writeText(d.file("tiny.yaml"), kTiny);
+  writeText(d.file("tiny.yaml"), kTinyStudy);
   std::ostringstream log;
   const PlanResult p = planTiny(d, "o", log);
   const RunSpec& run = p.study.runs[0];
@@ -183,7 +163,7 @@ TEST(RunnerErrors, DiskFullIsAFailureWithItsReasonAndLeavesNoTmpFiles) {
 // can be made. The failure is then written over the existing status file, in place.
 TEST(RunnerErrors, DiskFullToTheLastBlockRecordsTheFailureInTheStatus) {
   ScratchDir d("diskfull2");
-  std::string yaml = kTiny;
+  std::string yaml = kTinyStudy;
   yaml.replace(yaml.find("checkpoint_every_revolutions: 0.1"), 33, "checkpoint_every_revolutions: 1");
   writeText(d.file("tiny.yaml"), yaml);
   std::ostringstream log;
@@ -213,7 +193,7 @@ TEST(RunnerErrors, DiskFullToTheLastBlockRecordsTheFailureInTheStatus) {
 // Defect: `drumseg status --out /nonexistent` printed "1 pending", rc 0.
 TEST(Status, UnplannedFolderSaysNotPlannedAndHowToPlan) {
   ScratchDir d("unplanned");
-  writeText(d.file("tiny.yaml"), kTiny);
+  writeText(d.file("tiny.yaml"), kTinyStudy);
   const StudySpec st = loadStudy(d.file("tiny.yaml"));
   const fs::path nowhere = d.path() / "nowhere";
   try {
@@ -223,7 +203,7 @@ TEST(Status, UnplannedFolderSaysNotPlannedAndHowToPlan) {
     EXPECT_EQ(std::string(e.what()), nowhere.string() + ": study 'tiny' is not planned here (no study.mk); plan it with: drumseg plan " +
                                          d.file("tiny.yaml") + " --out " + nowhere.string());
   }
-  const Shell s = shell(kDrumseg.string() + " status " + d.file("tiny.yaml") + " --out /nonexistent");
+  const Shell s = shellOutput(kDrumseg.string() + " status " + d.file("tiny.yaml") + " --out /nonexistent");
   EXPECT_NE(s.rc, 0) << s.out;
   EXPECT_NE(s.out.find("/nonexistent: study 'tiny' is not planned here"), std::string::npos) << s.out;
   EXPECT_EQ(s.out.find("pending"), std::string::npos) << s.out;
@@ -260,7 +240,7 @@ TEST(Plan, CopiedOutputFolderIsSelfContained) {
 
   // Run from the scratch folder with a relative -f, as the top-level Makefile does.
   // Without the MAKEFLAGS of a `make test` around us: a sub-make would print "Entering directory".
-  const Shell s = shell("cd " + d.path().string() +
+  const Shell s = shellOutput("cd " + d.path().string() +
                         " && env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -n -f copy/study.mk all DRUMSEG=/bin/echo");
   ASSERT_EQ(s.rc, 0) << s.out;
   EXPECT_EQ(s.out.find(p.outDir.string()), std::string::npos) << s.out;
@@ -311,7 +291,7 @@ TEST(Schedule, RevolutionsBetweenFramesAddAShorterLastFrame) {
 
 TEST(Runner, PartialLastFrameIsWrittenAtTheExactEnd) {
   ScratchDir d("partial");
-  std::string yaml = kTiny;
+  std::string yaml = kTinyStudy;
   yaml.replace(yaml.find("revolutions: 0.3"), 16, "revolutions: 0.33");
   writeText(d.file("tiny.yaml"), yaml);
   std::ostringstream log;

@@ -17,19 +17,13 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::readText;
+using testing::kTinyStudy;
 using testing::ScratchDir;
 using testing::writeText;
 
-const char* kTiny =
-    "study: tiny\n"
-    "drum: {radius_m: 0.008, length_m: 0.003}\n"
-    "integration: {threads: 1, max_overlap_fraction: 0.5}\n"
-    "fill: {seed: 3, max_settle_time_s: 0.3}\n"
-    "run: {revolutions: 0.3, frames_per_revolution: 20, checkpoint_every_revolutions: 0.1}\n"
-    "matrix:\n  drum.rpm: [30]\n";
 
 PlanResult planTiny(const ScratchDir& d, std::ostream& log) {
-  writeText(d.file("tiny.yaml"), kTiny);
+  writeText(d.file("tiny.yaml"), kTinyStudy);
   PlanOptions opt;
   opt.calibrate = 0;
   opt.drumsegPath = "/bin/false";

@@ -15,19 +15,11 @@
 namespace drumseg::study {
 namespace {
 
+using testing::kTinyStudy;
 using testing::ScratchDir;
 using testing::readText;
 using testing::writeText;
 
-// A few hundred beads, 0.3 revolutions at 30 rpm: 30k steps, 7 frames, checkpoints every 2.
-const char* kTiny =
-    "study: tiny\n"
-    "drum: {radius_m: 0.008, length_m: 0.003}\n"
-    "integration: {threads: 1, max_overlap_fraction: 0.5}\n"
-    "fill: {seed: 3, max_settle_time_s: 0.3}\n"
-    "run: {revolutions: 0.3, frames_per_revolution: 20, checkpoint_every_revolutions: 0.1}\n"
-    "matrix:\n"
-    "  drum.rpm: [30]\n";
 
 PlanResult plan(const ScratchDir& d, const std::string& out, std::ostream& log) {
   PlanOptions opt;
@@ -56,7 +48,7 @@ std::vector<std::string> datasetsOf(const std::string& path) {
 
 TEST(Runner, InterruptedRunResumesBitwiseIdentical) {
   ScratchDir d("resume");
-  writeText(d.file("tiny.yaml"), kTiny);
+  writeText(d.file("tiny.yaml"), kTinyStudy);
   std::ostringstream log;
   const PlanResult a = plan(d, "a", log), b = plan(d, "b", log);
   ASSERT_EQ(a.study.runs.size(), 1u);
@@ -121,7 +113,7 @@ TEST(Runner, InterruptedRunResumesBitwiseIdentical) {
 
 TEST(Runner, FailuresLeaveAMarkerWithTheReason) {
   ScratchDir d("fail");
-  writeText(d.file("tiny.yaml"), kTiny);
+  writeText(d.file("tiny.yaml"), kTinyStudy);
   std::ostringstream log;
   const PlanResult p = plan(d, "o", log);
   const RunSpec& run = p.study.runs[0];
@@ -176,7 +168,7 @@ TEST(Runner, HealthFailureKeepsTheLastCheckpointAndRepeatsExactly) {
 
 TEST(Plan, WritesMakeTargetsAndRewritesOnlyChangedFiles) {
   ScratchDir d("plan");
-  writeText(d.file("tiny.yaml"), std::string(kTiny) + "  fill.volume_ratio: [1, 1/2]\n");
+  writeText(d.file("tiny.yaml"), std::string(kTinyStudy) + "  fill.volume_ratio: [1, 1/2]\n");
   std::ostringstream log;
   const PlanResult p1 = plan(d, "o", log);
   ASSERT_EQ(p1.study.runs.size(), 2u);
@@ -197,7 +189,7 @@ TEST(Plan, WritesMakeTargetsAndRewritesOnlyChangedFiles) {
   // The same study again: nothing rewritten.
   EXPECT_TRUE(plan(d, "o", log).written.empty());
   // One analysis value edited: only the analysis.yaml files change (and the folder's copy of the study).
-  writeText(d.file("tiny.yaml"), std::string(kTiny) + "  fill.volume_ratio: [1, 1/2]\nanalysis: {cell_size_m: 0.002}\n");
+  writeText(d.file("tiny.yaml"), std::string(kTinyStudy) + "  fill.volume_ratio: [1, 1/2]\nanalysis: {cell_size_m: 0.002}\n");
   const PlanResult p3 = plan(d, "o", log);
   ASSERT_EQ(p3.written.size(), 3u);
   for (const auto& w : p3.written)

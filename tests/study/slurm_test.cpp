@@ -23,6 +23,8 @@ namespace fs = std::filesystem;
 namespace sl = slurm;
 using testing::readText;
 using testing::ScratchDir;
+using testing::Shell;
+using testing::shellOutput;
 using testing::writeText;
 
 int shell(const std::string& command) { return std::system(command.c_str()); }
@@ -264,20 +266,6 @@ TEST_F(Resubmission, UnknownPartitionAndMissingSbatchAreClear) {
   }
 }
 
-struct Shell {
-  int rc = -1;
-  std::string out;  // stdout and stderr
-};
-Shell run(const std::string& command) {
-  Shell s;
-  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
-  if (!p) return s;
-  char buf[4096];
-  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) s.out.append(buf, n);
-  const int status = ::pclose(p);
-  s.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return s;
-}
 
 // Issue 31: with slurmctld down, status said "no longer queued" for running and pending tasks
 // (rc 0), inviting a second submit of runs still queued.
@@ -285,7 +273,7 @@ TEST_F(Resubmission, StatusWithSlurmDownSaysStatesUnknownAndFails) {
   ASSERT_EQ(submit({"--no-calibrate"}), 0);
   writeText((bin_ / "squeue").string(),
             "#!/bin/sh\necho 'slurm_load_jobs error: Unable to contact slurm controller (connect failure)' >&2\nexit 1\n");
-  const Shell s = run(sl::shellWord((fs::path(DRUMSEG_BINARY_DIR) / "drumseg").string()) + " status " +
+  const Shell s = shellOutput(sl::shellWord((fs::path(DRUMSEG_BINARY_DIR) / "drumseg").string()) + " status " +
                       sl::shellWord(study_) + " --out " + sl::shellWord(out_.string()));
   EXPECT_EQ(s.rc, 1) << s.out;
   EXPECT_NE(s.out.find("drumseg status: Slurm not reachable, states unknown (squeue: slurm_load_jobs error: Unable to "
