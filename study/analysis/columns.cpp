@@ -175,6 +175,11 @@ const std::vector<SummaryColumn>& summaryColumns() {
                                                             "active layer on that normal line (the paper's Fig. 12 "
                                                             "quantity)."},
               [](R r) { return r.activeLayerTemperature_m2ps2; }),
+      measure({"active_layer_shear_rate_1ps", "1/s", "Mean shear rate of the active layer on that normal line: "
+                                                      "-u / (s - s0) from the layer's base s0 (u = 0) to the "
+                                                      "centre of its top bin (the slope of the paper's Fig. 11 "
+                                                      "profiles; study/analysis/fields.h)."},
+              [](R r) { return r.activeLayerShearRate_1ps; }),
       measure({"steady_state_onset_s", "s", "When the steady state of the grid-averaged bulk M began, in "
                                             "simulated seconds since the drum started; empty: none reached. "
                                             "Not the averaging window (the study key "

@@ -164,7 +164,7 @@ VelocityProfile ProfileAccumulator::result() const {
     pr.temperature_m2ps2[k] = e.temperature;
   }
   pr.surface_m = pr.activeLayerBase_m = pr.activeLayerThickness_m = kNaN;
-  pr.activeLayerTemperature_m2ps2 = kNaN;
+  pr.activeLayerTemperature_m2ps2 = pr.activeLayerShearRate_1ps = kNaN;
   if (occupied.empty()) return pr;
   std::nth_element(occupied.begin(), occupied.begin() + occupied.size() / 2, occupied.end());
   const double threshold = params_.surfaceDensityFraction * occupied[occupied.size() / 2];
@@ -199,6 +199,8 @@ VelocityProfile ProfileAccumulator::result() const {
         sumN += bins_[j].n;
       }
       if (sumN > 0) pr.activeLayerTemperature_m2ps2 = sumT / sumN;
+      if (pr.s_m[top] > pr.activeLayerBase_m)
+        pr.activeLayerShearRate_1ps = -pr.alongSurface_mps[top] / (pr.s_m[top] - pr.activeLayerBase_m);
       break;
     }
   }

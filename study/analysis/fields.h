@@ -116,6 +116,9 @@ struct ProfileParams {
 // below surfaceDensityFraction of the median occupied bin (linear interpolation between bin
 // centres); the base of the active layer s_0 is the first zero of u below the surface (u < 0 in
 // the flowing layer above it, >= 0 below it; linear interpolation). thickness = s_surf - s_0.
+// Shear rate of the layer (the slope of Fig. 11's profiles): the mean du/ds between the base
+// (u = 0) and the centre s_top of the surface bin, -u(s_top) / (s_top - s_0). A two-point slope,
+// because the layer spans only 1-3 bins in a small drum; for a linear profile it is exact.
 struct VelocityProfile {
   std::vector<double> s_m;               // bin centres along the normal line
   std::vector<double> alongSurface_mps;  // u = v . t at the bin centre (affine fit), NaN: empty
@@ -128,6 +131,7 @@ struct VelocityProfile {
   double activeLayerTemperature_m2ps2 = 0;  // sample-weighted mean granular temperature of the
                                             // bins with centres between base and surface (the
                                             // paper's Fig. 12 quantity; NaN: no active layer)
+  double activeLayerShearRate_1ps = 0;      // -u(s_top) / (s_top - s_0), > 0 (NaN: no layer)
   int frames = 0;
 };
 

@@ -408,6 +408,98 @@ Outcome equivalence(const Interval& d90, double margin) {
   return Outcome::NotResolved;
 }
 
+// An exponent of the speed judged for "about constant": the 90 % interval of the slope of a
+// log-log fit inside +/- 0.5 (two one-sided tests at 5 %). 0.5 is the midpoint between the
+// paper's claim (exponent 0) and the alternative it rules out (exponent 1, proportional to the
+// speed); contradicted when the interval lies wholly outside at the Holm family level.
+Outcome aboutConstant(const Interval& s90, const Interval& family90) {
+  const Outcome e = equivalence(s90, 0.5);
+  return e == Outcome::Reproduced ? Outcome::Reproduced
+         : equivalence(family90, 0.5) == Outcome::Contradicted ? Outcome::Contradicted
+                                                               : Outcome::NotResolved;
+}
+
+// Fig. 11: in the rolling and cascading regimes "shear rates do not vary much" with the speed.
+// Per volume ratio, d ln(shear rate) / d ln(rpm) about 0 (aboutConstant): a layer of fixed depth
+// sheared by the wall would give 1.
+Finding findingShearRateTrend(const Judge& j) {
+  std::vector<Outcome> outcomes;
+  std::string ev;
+  const auto groups = j.groupsIn(false, flowing, 3);
+  for (const auto& g : groups) {
+    std::vector<double> x, y;
+    for (auto* c : g)
+      for (const RunSummary* r : c->runs)
+        if (r->activeLayerShearRate_1ps > 0) {
+          x.push_back(std::log(c->paperRpm));
+          y.push_back(std::log(r->activeLayerShearRate_1ps));
+        }
+    // A run's shear rate has no window error of its own: one bed leaves it unresolved.
+    const Interval s = j.slope(x, y, kNaNReport, 0.90);
+    outcomes.push_back(aboutConstant(s, j.slope(x, y, kNaNReport, holmLevel(groups.size(), 0.10))));
+    ev += "volume ratio " + fmt(g.front()->volumeRatio, "%.3g") + ": d ln(shear rate) / d ln(rpm) = " +
+          withInterval(s, "%.3f") + " (90 %) over " + std::to_string(x.size()) + " runs at " + fmt(g.front()->paperRpm) +
+          "-" + fmt(g.back()->paperRpm) + " rpm (" + fmt(g.front()->operator[]("active_layer_shear_rate_1ps").value, "%.3g") +
+          " to " + fmt(g.back()->operator[]("active_layer_shear_rate_1ps").value, "%.3g") + " 1/s); ";
+  }
+  if (outcomes.empty()) ev += "no volume ratio has 3 rolling/cascading speeds; " + measuredRegimes(j.cases) + "; ";
+  ev += "rule: the exponent's 90 % interval inside +/- 0.5 at every volume ratio with >= 3 rolling/cascading speeds "
+        "(0: constant, the paper; 1: proportional to the speed), contradicted when wholly outside" +
+        holmNote(groups.size(), 0.10);
+  return j.finding("Rolling and cascading regimes: the shear rate of the flowing layer does not vary much with the "
+                   "rotational speed (Fig. 11).",
+                   !outcomes.empty(), combine(outcomes), ev);
+}
+
+// "In the rolling and cascading regimes the time required to achieve a final segregation state is
+// not significantly related to the rotational speed." Per volume ratio, the slope of the onset
+// (revolutions) on ln(rpm) over the group's mean onset: the log-log exponent at the mean, which
+// handles onsets of 0. About 0 (aboutConstant): a fixed number of revolutions; 1: a fixed time in
+// seconds (onset revolutions in proportion to the speed). A run without a steady state blocks
+// "reproduced" and is listed.
+Finding findingSteadyStateSpeed(const Judge& j) {
+  std::vector<Outcome> outcomes;
+  std::string ev, without;
+  const auto groups = j.groupsIn(false, flowing, 3);
+  for (const auto& g : groups) {
+    std::vector<double> x, y;
+    for (auto* c : g)
+      for (const RunSummary* r : c->runs) {
+        if (!std::isfinite(r->steadyStateOnsetRevolutions)) {
+          without += (without.empty() ? "" : "; ") + r->run;
+          continue;
+        }
+        x.push_back(std::log(c->paperRpm));
+        y.push_back(r->steadyStateOnsetRevolutions);
+      }
+    const Interval mean = meanInterval(y);
+    auto exponent = [&](double level) {
+      Interval s = j.slope(x, y, kNaNReport, level);  // an onset has no window error
+      for (double* v : {&s.value, &s.low, &s.high}) *v /= mean.value;
+      return s;
+    };
+    Interval s;  // undefined without a positive mean onset
+    s.value = s.low = s.high = kNaNReport;
+    if (mean.value > 0) s = exponent(0.90);
+    outcomes.push_back(mean.value > 0 ? aboutConstant(s, exponent(holmLevel(groups.size(), 0.10))) : Outcome::NotResolved);
+    ev += "volume ratio " + fmt(g.front()->volumeRatio, "%.3g") + ": (d onset / d ln rpm) / mean onset = " +
+          withInterval(s, "%.3f") + " (90 %) over " + std::to_string(y.size()) + " runs at " + fmt(g.front()->paperRpm) +
+          "-" + fmt(g.back()->paperRpm) + " rpm (mean onset " + fmt(mean.value, "%.2f") + " rev); ";
+  }
+  Outcome o = combine(outcomes);
+  if (!without.empty()) {
+    ev += "without a steady state: " + without + "; ";
+    if (o == Outcome::Reproduced) o = Outcome::NotResolved;
+  }
+  if (outcomes.empty()) ev += "no volume ratio has 3 rolling/cascading speeds; " + measuredRegimes(j.cases) + "; ";
+  ev += "rule: the exponent's 90 % interval inside +/- 0.5 at every volume ratio with >= 3 rolling/cascading speeds "
+        "(0: a fixed number of revolutions, the paper; 1: a fixed time in seconds), contradicted when wholly outside, "
+        "and every run reaches a steady state" + holmNote(groups.size(), 0.10);
+  return j.finding("Rolling and cascading regimes: the time to the steady segregation state is not related to the "
+                   "rotational speed.",
+                   !outcomes.empty(), o, ev);
+}
+
 Finding findingFlowingRatio(const Judge& j) {
   std::vector<Outcome> outcomes;
   std::vector<const CaseSummary*> used;
@@ -525,7 +617,7 @@ std::vector<Finding> findingsAtOneLevel(const Judge& j) {
       findingRadialSign(j, 80, -1, "Reverse segregation (small beads at the periphery) at 80 rpm, volume ratio 1."),
       findingRadialSign(j, 56, +1, "No reverse segregation at 56 rpm, volume ratio 1 (small beads stay in the core)."),
       findingCataractingRatio(j), findingFlowingRatio(j), findingSteadyState(j), findingTemperatureTrend(j),
-      findingCataractingSpeedTrend(j)};
+      findingCataractingSpeedTrend(j), findingShearRateTrend(j), findingSteadyStateSpeed(j)};
   if (const std::string shared = casesSharingSpeedAndRatio(j); !shared.empty())
     for (Finding& x : f) {
       x.verdict = "not tested";

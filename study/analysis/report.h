@@ -55,6 +55,7 @@ struct RunSummary {
   double radialSegregation = 0;       // coreSegregation (radial.h): > 0 core, < 0 reverse
   double activeLayerThickness_m = 0;  // from the normal-line velocity profile (fields.h)
   double activeLayerTemperature_m2ps2 = 0;  // its mean granular temperature (Fig. 12's quantity)
+  double activeLayerShearRate_1ps = 0;      // its mean shear rate (Fig. 11's slope, fields.h)
   double steadyStateOnset_s = 0;       // start of the steady state of the grid-averaged M
                                        // (series.h), NaN: none
   double steadyStateOnsetRevolutions = 0;  // the same in drum revolutions
@@ -108,7 +109,14 @@ struct Finding {
 //     cataracting runs minus those of the rolling/cascading runs > 0; a run without a steady
 //     state is listed, and any makes the finding at best "not resolved");
 //  7. rolling and cascading: the active layer's granular temperature rises with rpm (Figs.
-//     11-12; per volume ratio with >= 3 such speeds: slope of ln T on ln(rpm) > 0).
+//     11-12; per volume ratio with >= 3 such speeds: slope of ln T on ln(rpm) > 0);
+//  8. cataracting (56 and 80 rpm): M does not fall with speed (M(80) - M(56) > 0 per ratio);
+//  9. rolling and cascading: the shear rate of the flowing layer is about constant (Fig. 11;
+//     per volume ratio, the 90 % interval of d ln(shear rate) / d ln(rpm) inside +/- 0.5);
+// 10. rolling and cascading: the time to the steady state does not depend on rpm (per volume
+//     ratio, the 90 % interval of (d onset / d ln rpm) / mean onset inside +/- 0.5).
+// "About constant" sits between the paper's exponent 0 and the alternative exponent 1 (a rate in
+// proportion to the speed; a fixed time in seconds): the margin 0.5 is their midpoint.
 // Several groups (ratios, speeds): reproduced when every group is, contradicted when any is.
 std::vector<Finding> paperFindings(std::span<const RunSummary> runs);
 

@@ -4,6 +4,7 @@
 // without velocities gets empty fields.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -106,6 +107,7 @@ class ProfileStep : public AnalysisStep {
     out.profile = profile_->result();
     out.summary.activeLayerThickness_m = out.profile.activeLayerThickness_m;
     out.summary.activeLayerTemperature_m2ps2 = out.profile.activeLayerTemperature_m2ps2;
+    out.summary.activeLayerShearRate_1ps = out.profile.activeLayerShearRate_1ps;
   }
 
   void write(const AnalysisContext&, const RunAnalysis& out, hid_t root) const override {
@@ -117,6 +119,7 @@ class ProfileStep : public AnalysisStep {
     h5::setAttribute(g.id(), "active_layer_base_m", p.activeLayerBase_m);
     h5::setAttribute(g.id(), "active_layer_thickness_m", p.activeLayerThickness_m);
     h5::setAttribute(g.id(), "active_layer_temperature_m2ps2", p.activeLayerTemperature_m2ps2);
+    h5::setAttribute(g.id(), "active_layer_shear_rate_1ps", p.activeLayerShearRate_1ps);
     h5::setAttribute(g.id(), "frames", static_cast<std::int64_t>(p.frames));
     h5::writeDoubles(g.id(), "s_m", p.s_m);
     h5::writeDoubles(g.id(), "along_surface_mps", p.alongSurface_mps);
@@ -143,7 +146,13 @@ class ProfileStep : public AnalysisStep {
     p.activeLayerThickness_m = h5::readDoubleAttribute(g.id(), "active_layer_thickness_m");
     p.activeLayerTemperature_m2ps2 =
         h5::readDoubleAttribute(g.id(), "active_layer_temperature_m2ps2");
+    // An analysis.h5 written before the shear rate was measured reads NaN (analyze again).
+    p.activeLayerShearRate_1ps = h5::hasAttribute(g.id(), "active_layer_shear_rate_1ps")
+                                     ? h5::readDoubleAttribute(g.id(), "active_layer_shear_rate_1ps")
+                                     : std::numeric_limits<double>::quiet_NaN();
+    out.summary.activeLayerThickness_m = p.activeLayerThickness_m;
     out.summary.activeLayerTemperature_m2ps2 = p.activeLayerTemperature_m2ps2;
+    out.summary.activeLayerShearRate_1ps = p.activeLayerShearRate_1ps;
     p.frames = static_cast<int>(h5::readInt64Attribute(g.id(), "frames"));
     p.s_m = h5::readDoubles(g.id(), "s_m");
     p.alongSurface_mps = h5::readDoubles(g.id(), "along_surface_mps");

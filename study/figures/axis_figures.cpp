@@ -137,6 +137,8 @@ const AxisQuantity kQuantities[] = {
      "free_flight_fraction", "", 0, kNaN},
     {"active_layer_temperature", "Granular temperature of the active layer", "granular temperature (m^2/s^2)",
      "active_layer_temperature_m2ps2", "", 0, kNaN},
+    {"active_layer_shear_rate", "Shear rate of the active layer", "shear rate (1/s)", "active_layer_shear_rate_1ps",
+     "", 0, kNaN},
 };
 
 // One series through the lines' cases: x the key's value, y the case mean, band its interval.

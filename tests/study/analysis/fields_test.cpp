@@ -149,6 +149,8 @@ TEST(Profile, ActiveLayerThicknessFromTheSignChange) {
   EXPECT_NEAR(pr.surface_m, 0.010, 1e-3);
   EXPECT_NEAR(pr.activeLayerBase_m, sZero, 1e-9);
   EXPECT_NEAR(pr.activeLayerThickness_m, 0.015, 1e-3);
+  // A linear profile: the layer's shear rate is its slope G wherever the top bin lies.
+  EXPECT_NEAR(pr.activeLayerShearRate_1ps, G, 1e-9);
 }
 
 TEST(Profile, NoisyFlowingLayerGivesThicknessAndTemperature) {
@@ -173,6 +175,8 @@ TEST(Profile, NoisyFlowingLayerGivesThicknessAndTemperature) {
   EXPECT_NEAR(pr.activeLayerThickness_m, 0.015, 1e-3);
   // ~7 bins of ~100 samples: the pooled estimate is good to a few percent.
   EXPECT_NEAR(pr.activeLayerTemperature_m2ps2, sigma * sigma, 0.1 * sigma * sigma);
+  // The top bin's mean velocity (~100 samples of sigma) moves the slope by ~sigma/10 / 13 mm.
+  EXPECT_NEAR(pr.activeLayerShearRate_1ps, G, 0.05 * G);
 }
 
 TEST(Fields, RejectsBadParameters) {

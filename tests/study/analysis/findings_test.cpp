@@ -43,6 +43,9 @@ struct Truth {
   double windowSE = 0.001;  // each run's batch-means error of M and of the radial index
   double temperatureExponent = 1.5;  // flowing: T ~ rpm^exponent (+ noise on ln T)
   double noiseLnT = 0.02;
+  double shearExponent = 0.1;   // flowing: shear rate ~ rpm^exponent (+ noise on its log)
+  double noiseLnShear = 0.02;
+  double steadyFlowingExponent = 0;  // flowing: onset (rev) ~ rpm^exponent
   int replicates = 3;
 };
 
@@ -70,7 +73,10 @@ std::vector<RunSummary> study(const Truth& t) {
         r.radialSegregation = (rpm == 80 ? t.radial80 : rpm == 56 ? t.radial56 : 0.5) + d * t.noiseRadial;
         r.weightedLaceyBulkGridMeanSE = r.radialSegregationSE = t.windowSE;
         r.activeLayerTemperature_m2ps2 = 1e-4 * std::pow(rpm, t.temperatureExponent) * std::exp(d * t.noiseLnT);
-        r.steadyStateOnsetRevolutions = (cataracting ? t.steadyCataracting : t.steadyFlowing) + d * t.noiseSteady;
+        r.activeLayerShearRate_1ps = 20 * std::pow(rpm, t.shearExponent) * std::exp(d * t.noiseLnShear);
+        r.steadyStateOnsetRevolutions =
+            (cataracting ? t.steadyCataracting : t.steadyFlowing * std::pow(rpm / 8, t.steadyFlowingExponent)) +
+            d * t.noiseSteady;
         r.steadyStateOnset_s = r.steadyStateOnsetRevolutions * 60 / rpm;
         r.runRevolutions = 2.5;
         r.runTime_s = 2.5 * 60 / rpm;
@@ -94,7 +100,7 @@ std::string evidenceOf(const std::vector<RunSummary>& runs, std::size_t finding)
 TEST(Findings, PaperLikeReplicatesReproduceEveryFinding) {
   const auto runs = study(Truth{});
   const auto v = verdicts(runs);
-  ASSERT_EQ(v.size(), 8u);
+  ASSERT_EQ(v.size(), 10u);
   for (std::size_t i = 0; i < v.size(); ++i) EXPECT_EQ(v[i], "reproduced") << i << ": " << evidenceOf(runs, i);
   // The evidence carries the interval and says how it was made.
   EXPECT_NE(evidenceOf(runs, 1).find("radial core index -0.300 ["), std::string::npos) << evidenceOf(runs, 1);
@@ -112,6 +118,8 @@ TEST(Findings, OppositeEffectsAreContradicted) {
   t.steadyFlowing = 1.5;
   t.temperatureExponent = -1.0;  // the layer cools as the drum turns faster
   t.cataractRise = -0.03;        // the fall with speed goes on past 56 rpm
+  t.shearExponent = 1.2;         // a layer sheared in proportion to the speed
+  t.steadyFlowingExponent = 2;   // onsets (rev) from 0.375 at 4 rpm to 24 at 32 rpm
   const auto runs = study(t);
   const auto v = verdicts(runs);
   for (std::size_t i = 0; i < v.size(); ++i) EXPECT_EQ(v[i], "contradicted") << i << ": " << evidenceOf(runs, i);
@@ -125,6 +133,7 @@ TEST(Findings, EffectsInsideTheReplicateNoiseAreNotResolved) {
   t.temperatureExponent = 0.01;
   t.noiseLnT = 3.0;
   t.cataractRise = 0.0;
+  t.noiseLnShear = 3.0;
   const auto runs = study(t);
   const auto v = verdicts(runs);
   for (std::size_t i = 0; i < v.size(); ++i) EXPECT_EQ(v[i], "not resolved") << i << ": " << evidenceOf(runs, i);
@@ -281,7 +290,7 @@ TEST(Findings, CasesDifferingInAnotherKeyAreNotJudgedAsRatios) {
       runs.push_back(r);
     }
   const std::vector<Finding> f = paperFindings(runs);
-  ASSERT_EQ(f.size(), 8u);
+  ASSERT_EQ(f.size(), 10u);
   for (const Finding& x : f) {
     EXPECT_EQ(x.verdict, "not tested") << x.claim;
     EXPECT_NE(x.evidence.find("paper_rpm=4 friction_particle=0.2 and paper_rpm=4 friction_particle=0.6"),
@@ -354,7 +363,7 @@ TEST(Findings, AnotherAxisIsJudgedLevelByLevel) {
   const std::vector<RunSummary> second = atFriction(study(rising), "0.6");
   runs.insert(runs.end(), second.begin(), second.end());
   const std::vector<Finding> f = paperFindings(runs);
-  ASSERT_EQ(f.size(), 8u);
+  ASSERT_EQ(f.size(), 10u);
   // The base level alone is the paper-like study: every finding as there.
   const std::vector<std::string> alone = verdicts(study(Truth{}));
   for (std::size_t i = 0; i < f.size(); ++i) {
