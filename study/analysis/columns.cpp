@@ -180,6 +180,17 @@ const std::vector<SummaryColumn>& summaryColumns() {
                                                       "centre of its top bin (the slope of the paper's Fig. 11 "
                                                       "profiles; study/analysis/fields.h)."},
               [](R r) { return r.activeLayerShearRate_1ps; }),
+      measure({"impinging_area_fraction", "1", "Share of the bed's grid cells that are an impinging area (Fig. 15): "
+                                               "hotter than the active layer's mean temperature and with more "
+                                               "fluctuating than mean kinetic energy, 3 T > |<v>|^2 "
+                                               "(study/analysis/impinging.h)."},
+              [](R r) { return r.impingingAreaFraction; }),
+      measure({"impinging_relative_density", "1", "Beads per impinging cell over the median occupied cell "
+                                                  "(< 1: the low concentration of Fig. 15); empty: no such cell."},
+              [](R r) { return r.impingingRelativeDensity; }),
+      measure({"hottest_temperature_contrast", "1", "The hottest cell's granular temperature over the active "
+                                                    "layer's mean."},
+              [](R r) { return r.hottestTemperatureContrast; }),
       measure({"steady_state_onset_s", "s", "When the steady state of the grid-averaged bulk M began, in "
                                             "simulated seconds since the drum started; empty: none reached. "
                                             "Not the averaging window (the study key "

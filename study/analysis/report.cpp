@@ -500,6 +500,48 @@ Finding findingSteadyStateSpeed(const Judge& j) {
                    !outcomes.empty(), o, ev);
 }
 
+// Fig. 15: "at 56 rpm an impinging area where intense collisions occur does not emerge, whereas
+// at 80 rpm" it does (volume ratio 1). On impingingAreaFraction (impinging.h), against a control:
+// the share the same rule reads in the rolling/cascading runs of ratio 1, where no curtain lands
+// (hot fringe cells, avalanche fronts). Reproduced when the 80 rpm share is resolved above both
+// the 56 rpm share and the control; contradicted when the 56 rpm share is resolved above the
+// 80 rpm one. A run's share has no window error: one bed leaves it unresolved.
+Finding findingImpingingArea(const Judge& j) {
+  const char* claim = "Cataracting: an impinging area of high granular temperature and low concentration at 80 rpm, "
+                      "none at 56 rpm (volume ratio 1, Fig. 15).";
+  const CaseSummary* slow = j.find(56, 1);
+  const CaseSummary* fast = j.find(80, 1);
+  const bool tested = slow && fast && fast->operator[]("impinging_area_fraction").n > 0 &&
+                      slow->operator[]("impinging_area_fraction").n > 0;
+  if (!tested)
+    return j.finding(claim, false, Outcome::NotResolved, "needs runs at 56 and 80 rpm, volume ratio 1, with their "
+                                                         "impinging area (analysis.h5 older than it: analyze again)");
+  std::vector<double> control;
+  for (const auto& c : j.cases)
+    if (flowing(c.regime) && same(c.volumeRatio, 1))
+      for (double v : c.values("impinging_area_fraction")) control.push_back(v);
+  const std::vector<double> a = fast->values("impinging_area_fraction"), b = slow->values("impinging_area_fraction");
+  const Interval at80 = j.mean(a, kNaNReport), at56 = j.mean(b, kNaNReport), floor = j.mean(control, kNaNReport);
+  const Interval d = j.difference(a, b, kNaNReport), aboveControl = j.difference(a, control, kNaNReport);
+  const Outcome o = judge(d, +1) == Outcome::Contradicted ? Outcome::Contradicted
+                    : judge(d, +1) == Outcome::Reproduced && judge(aboveControl, +1) == Outcome::Reproduced
+                        ? Outcome::Reproduced
+                        : Outcome::NotResolved;
+  return j.finding(claim, true, o,
+                   "impinging share of the bed's cells: 80 rpm " + withInterval(at80, "%.4f") + ", 56 rpm " +
+                       withInterval(at56, "%.4f") + ", difference " + withInterval(d, "%.4f") +
+                       "; control (rolling/cascading runs of ratio 1, " + std::to_string(control.size()) + " runs) " +
+                       withInterval(floor, "%.4f") + ", 80 rpm minus control " + withInterval(aboveControl, "%.4f") +
+                       "; at 80 rpm the impinging cells' density over the median cell " +
+                       fmt(fast->operator[]("impinging_relative_density").value, "%.2f") + ", the hottest cell " +
+                       fmt(fast->operator[]("hottest_temperature_contrast").value, "%.3g") +
+                       "x the active layer's temperature (56 rpm: " +
+                       fmt(slow->operator[]("hottest_temperature_contrast").value, "%.3g") +
+                       "x); rule: a cell is impinging when hotter than the active layer's mean and 3 T > |<v>|^2 "
+                       "(impinging.h); reproduced when the 80 rpm share is resolved above the 56 rpm share and above "
+                       "the control, contradicted when the 56 rpm share is resolved above the 80 rpm one");
+}
+
 Finding findingFlowingRatio(const Judge& j) {
   std::vector<Outcome> outcomes;
   std::vector<const CaseSummary*> used;
@@ -617,7 +659,8 @@ std::vector<Finding> findingsAtOneLevel(const Judge& j) {
       findingRadialSign(j, 80, -1, "Reverse segregation (small beads at the periphery) at 80 rpm, volume ratio 1."),
       findingRadialSign(j, 56, +1, "No reverse segregation at 56 rpm, volume ratio 1 (small beads stay in the core)."),
       findingCataractingRatio(j), findingFlowingRatio(j), findingSteadyState(j), findingTemperatureTrend(j),
-      findingCataractingSpeedTrend(j), findingShearRateTrend(j), findingSteadyStateSpeed(j)};
+      findingCataractingSpeedTrend(j), findingShearRateTrend(j), findingSteadyStateSpeed(j),
+      findingImpingingArea(j)};
   if (const std::string shared = casesSharingSpeedAndRatio(j); !shared.empty())
     for (Finding& x : f) {
       x.verdict = "not tested";

@@ -56,6 +56,9 @@ struct RunSummary {
   double activeLayerThickness_m = 0;  // from the normal-line velocity profile (fields.h)
   double activeLayerTemperature_m2ps2 = 0;  // its mean granular temperature (Fig. 12's quantity)
   double activeLayerShearRate_1ps = 0;      // its mean shear rate (Fig. 11's slope, fields.h)
+  // Fig. 15's impinging area (impinging.h): its share of the bed's cells, its beads' density over
+  // the median cell's, and the hottest cell's temperature over the active layer's. NaN: none.
+  double impingingAreaFraction = 0, impingingRelativeDensity = 0, hottestTemperatureContrast = 0;
   double steadyStateOnset_s = 0;       // start of the steady state of the grid-averaged M
                                        // (series.h), NaN: none
   double steadyStateOnsetRevolutions = 0;  // the same in drum revolutions
@@ -115,6 +118,7 @@ struct Finding {
 //     per volume ratio, the 90 % interval of d ln(shear rate) / d ln(rpm) inside +/- 0.5);
 // 10. rolling and cascading: the time to the steady state does not depend on rpm (per volume
 //     ratio, the 90 % interval of (d onset / d ln rpm) / mean onset inside +/- 0.5).
+// 11. cataracting: an impinging area at 80 rpm and none at 56 (Fig. 15, ratio 1; impinging.h).
 // "About constant" sits between the paper's exponent 0 and the alternative exponent 1 (a rate in
 // proportion to the speed; a fixed time in seconds): the margin 0.5 is their midpoint.
 // Several groups (ratios, speeds): reproduced when every group is, contradicted when any is.

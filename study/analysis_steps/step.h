@@ -106,6 +106,7 @@ std::unique_ptr<AnalysisStep> makeMixingStep();
 std::unique_ptr<AnalysisStep> makeReposeStep();
 std::unique_ptr<AnalysisStep> makeFieldStep();
 std::unique_ptr<AnalysisStep> makeProfileStep();
+std::unique_ptr<AnalysisStep> makeImpingingStep();
 std::unique_ptr<AnalysisStep> makeRadialStep();
 std::unique_ptr<AnalysisStep> makePetalsStep();
 std::unique_ptr<AnalysisStep> makeFreeFlightStep();

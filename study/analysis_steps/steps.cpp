@@ -16,6 +16,7 @@ StepList analysisSteps() {
   steps.push_back(makeReposeStep());
   steps.push_back(makeFieldStep());
   steps.push_back(makeProfileStep());
+  steps.push_back(makeImpingingStep());  // after the field and the profile it reads
   steps.push_back(makeRadialStep());
   steps.push_back(makePetalsStep());
   steps.push_back(makeFreeFlightStep());  // before the regime, which decides on it

@@ -82,7 +82,7 @@ void checkVerdicts(const std::string& md) {
     }
     ++findings;
   }
-  EXPECT_EQ(findings, 10);
+  EXPECT_EQ(findings, 11);
 }
 
 // "revolutions 1-1.5", as Fig. 8's caption writes the averaged window of run a.

@@ -46,6 +46,9 @@ struct Truth {
   double shearExponent = 0.1;   // flowing: shear rate ~ rpm^exponent (+ noise on its log)
   double noiseLnShear = 0.02;
   double steadyFlowingExponent = 0;  // flowing: onset (rev) ~ rpm^exponent
+  double impinging80 = 0.04, impinging56 = 0.002;  // impinging share of the bed, ratio 1
+  double impingingFlowing = 0.0;                   // what the rule reads where no curtain lands
+  double noiseImpinging = 0.002;
   int replicates = 3;
 };
 
@@ -73,6 +76,9 @@ std::vector<RunSummary> study(const Truth& t) {
         r.radialSegregation = (rpm == 80 ? t.radial80 : rpm == 56 ? t.radial56 : 0.5) + d * t.noiseRadial;
         r.weightedLaceyBulkGridMeanSE = r.radialSegregationSE = t.windowSE;
         r.activeLayerTemperature_m2ps2 = 1e-4 * std::pow(rpm, t.temperatureExponent) * std::exp(d * t.noiseLnT);
+        r.impingingAreaFraction =
+            std::max(0.0, (rpm == 80 ? t.impinging80 : rpm == 56 ? t.impinging56 : t.impingingFlowing) +
+                                 d * t.noiseImpinging);
         r.activeLayerShearRate_1ps = 20 * std::pow(rpm, t.shearExponent) * std::exp(d * t.noiseLnShear);
         r.steadyStateOnsetRevolutions =
             (cataracting ? t.steadyCataracting : t.steadyFlowing * std::pow(rpm / 8, t.steadyFlowingExponent)) +
@@ -100,7 +106,7 @@ std::string evidenceOf(const std::vector<RunSummary>& runs, std::size_t finding)
 TEST(Findings, PaperLikeReplicatesReproduceEveryFinding) {
   const auto runs = study(Truth{});
   const auto v = verdicts(runs);
-  ASSERT_EQ(v.size(), 10u);
+  ASSERT_EQ(v.size(), 11u);
   for (std::size_t i = 0; i < v.size(); ++i) EXPECT_EQ(v[i], "reproduced") << i << ": " << evidenceOf(runs, i);
   // The evidence carries the interval and says how it was made.
   EXPECT_NE(evidenceOf(runs, 1).find("radial core index -0.300 ["), std::string::npos) << evidenceOf(runs, 1);
@@ -120,6 +126,8 @@ TEST(Findings, OppositeEffectsAreContradicted) {
   t.cataractRise = -0.03;        // the fall with speed goes on past 56 rpm
   t.shearExponent = 1.2;         // a layer sheared in proportion to the speed
   t.steadyFlowingExponent = 2;   // onsets (rev) from 0.375 at 4 rpm to 24 at 32 rpm
+  t.impinging80 = 0.002;         // the collision zone at 56 rpm instead
+  t.impinging56 = 0.04;
   const auto runs = study(t);
   const auto v = verdicts(runs);
   for (std::size_t i = 0; i < v.size(); ++i) EXPECT_EQ(v[i], "contradicted") << i << ": " << evidenceOf(runs, i);
@@ -134,6 +142,7 @@ TEST(Findings, EffectsInsideTheReplicateNoiseAreNotResolved) {
   t.noiseLnT = 3.0;
   t.cataractRise = 0.0;
   t.noiseLnShear = 3.0;
+  t.noiseImpinging = 0.05;
   const auto runs = study(t);
   const auto v = verdicts(runs);
   for (std::size_t i = 0; i < v.size(); ++i) EXPECT_EQ(v[i], "not resolved") << i << ": " << evidenceOf(runs, i);
@@ -202,6 +211,18 @@ TEST(Findings, TheVolumeRatioIsComparedByMOverItsMaximum) {
   EXPECT_EQ(verdicts(runs).at(4), "contradicted") << evidenceOf(runs, 4);
   EXPECT_NE(evidenceOf(runs, 4).find("4 rpm: M/Mmax(1) - M/Mmax(0.333) = -0."), std::string::npos)
       << evidenceOf(runs, 4);
+}
+
+// The impinging area is a share of cells that a rule picks: where no curtain lands (rolling and
+// cascading) it must read less, or the 80 rpm share says nothing.
+TEST(Findings, TheImpingingAreaIsJudgedAgainstTheFlowingControl) {
+  Truth t;
+  EXPECT_EQ(verdicts(study(t)).at(10), "reproduced");
+  t.impingingFlowing = 0.04;  // as much as at 80 rpm
+  const auto runs = study(t);
+  EXPECT_EQ(verdicts(runs).at(10), "not resolved") << evidenceOf(runs, 10);
+  EXPECT_NE(evidenceOf(runs, 10).find("control (rolling/cascading runs of ratio 1, 12 runs) 0.0400 ["), std::string::npos)
+      << evidenceOf(runs, 10);
 }
 
 TEST(Findings, RunsWithoutASteadyStateAreListedAndBlockReproduced) {
@@ -290,7 +311,7 @@ TEST(Findings, CasesDifferingInAnotherKeyAreNotJudgedAsRatios) {
       runs.push_back(r);
     }
   const std::vector<Finding> f = paperFindings(runs);
-  ASSERT_EQ(f.size(), 10u);
+  ASSERT_EQ(f.size(), 11u);
   for (const Finding& x : f) {
     EXPECT_EQ(x.verdict, "not tested") << x.claim;
     EXPECT_NE(x.evidence.find("paper_rpm=4 friction_particle=0.2 and paper_rpm=4 friction_particle=0.6"),
@@ -363,7 +384,7 @@ TEST(Findings, AnotherAxisIsJudgedLevelByLevel) {
   const std::vector<RunSummary> second = atFriction(study(rising), "0.6");
   runs.insert(runs.end(), second.begin(), second.end());
   const std::vector<Finding> f = paperFindings(runs);
-  ASSERT_EQ(f.size(), 10u);
+  ASSERT_EQ(f.size(), 11u);
   // The base level alone is the paper-like study: every finding as there.
   const std::vector<std::string> alone = verdicts(study(Truth{}));
   for (std::size_t i = 0; i < f.size(); ++i) {
