@@ -95,8 +95,9 @@ const std::vector<SummaryColumn>& summaryColumns() {
                                      "slumping."},
               [](R r) { return r.restFraction; }),
       measure({"surface_bend_deg", "deg", "Bend of the mean free surface: the largest minus the smallest slope of "
-                                          "its lower, middle and upper third (0 = flat); above max(5 deg, 3 x "
-                                          "its noise): cascading, else rolling."},
+                                          "its lower, middle and upper third (0 = flat); above 5 deg by 1.96 x "
+                                          "its noise: cascading, below it by as much: rolling, else "
+                                          "'rolling or cascading'."},
               [](R r) { return r.surfaceBend_deg; }),
       measure({"carried_fraction", "1", "Mean share of beads the wall carries over the top (the quadrant past "
                                         "it, moving with the drum); above 0.125: centrifuging."},

@@ -258,10 +258,12 @@ RegimeResult classifyRegime(std::span<const RegimeFrame> frames, double omega_ra
     r.regime = "cataracting";
   else if (r.restFraction > k.restFractionMin)
     r.regime = "slumping";
-  else if (r.bend_deg > std::max(k.bendMin_deg, k.bendNoiseFactor * r.bendNoise_deg))
+  else if (r.bend_deg - k.bendNoiseFactor * r.bendNoise_deg > k.bendMin_deg)
     r.regime = "cascading";
-  else
+  else if (r.bend_deg + k.bendNoiseFactor * r.bendNoise_deg < k.bendMin_deg)
     r.regime = "rolling";
+  else
+    r.regime = "rolling or cascading";  // the surface's shape not resolved either way
   return r;
 }
 

@@ -86,14 +86,20 @@
 //                                                    the time it is at rest. A fifth of the frames
 //                                                    (>= 3 of a 12-frame window) is evidence, not
 //                                                    one stray frame; a continuous flow gives 0.
-//   bend > max(bendMin_deg (5), bendNoiseFactor (3) * noise)
-//                                                    cascading: a slope change under 5 deg along
-//                                                    the chord is not seen as a curved surface
-//                                                    (the classification is a visual one), and 3
-//                                                    standard errors keep bead roughness in a
-//                                                    small drum (few beads per third) from
-//                                                    passing as curvature.
-//   otherwise                                        rolling.
+//   bend - z * noise > bendMin_deg (5)               cascading: curved beyond 5 deg with 95 %
+//                                                    confidence (z = bendNoiseFactor = 1.96). A
+//                                                    slope change under 5 deg along the chord is
+//                                                    not seen as a curved surface (a visual
+//                                                    judgement, not a sourced number).
+//   bend + z * noise < bendMin_deg                   rolling: flat within 5 deg, resolved.
+//   otherwise                                        "rolling or cascading": the surface's shape
+//                                                    is not resolved. A drum of few beads per
+//                                                    third of the chord (the reduced study's
+//                                                    30 mm drum: bends of 4-14 deg with noises of
+//                                                    2-3 deg at 2-16 paper rpm) lands here; the
+//                                                    former rule (bend > max(5, 3 noise)) split
+//                                                    those runs by noise, labelling 2 rpm
+//                                                    cascading and 16 rpm rolling.
 // With no frames or no velocities the regime is "unknown" (the caller's case for the latter).
 #pragma once
 
@@ -144,13 +150,13 @@ struct RegimeCriteria {
   double freeFlightMin = std::numeric_limits<double>::quiet_NaN();
   double restFlowingMax = 0.01;  // a frame with flowing below this is at rest
   double restFractionMin = 0.2;  // slumping above
-  double bendMin_deg = 5.0;      // cascading above this ...
-  double bendNoiseFactor = 3.0;  // ... and above this many standard errors of the bend
+  double bendMin_deg = 5.0;       // cascading above this, rolling below it ...
+  double bendNoiseFactor = 1.96;  // ... by this many standard errors of the bend (95 %)
 };
 
 struct RegimeResult {
-  std::string regime;            // static, slumping, rolling, cascading, cataracting,
-                                 // centrifuging, or unknown (no frames)
+  std::string regime;            // static, slumping, rolling, cascading, "rolling or cascading"
+                                 // (shape not resolved), cataracting, centrifuging, or unknown
   double airborne = 0, flowing = 0, carried = 0;  // means over the frames
   double restFraction = 0;       // share of frames at rest
   double bend_deg = 0;           // max - min of the frame-mean third angles; NaN: no surface

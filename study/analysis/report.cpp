@@ -114,7 +114,9 @@ std::string withInterval(const Interval& i, const char* f = "%.3f") {
   return t;
 }
 
-bool flowing(const std::string& regime) { return regime == "rolling" || regime == "cascading"; }
+bool flowing(const std::string& regime) {
+  return regime == "rolling" || regime == "cascading" || regime == "rolling or cascading";
+}
 bool cataracting(const std::string& regime) { return regime == "cataracting"; }
 
 double mOf(const RunSummary& r) { return r.weightedLaceyBulkGridMean; }
@@ -815,7 +817,7 @@ void writePaperComparison(std::ostream& out, std::span<const RunSummary> runs) {
     const std::string votes = regimeVotes(j.cases, pr.rpm, majority, froude);
     if (votes.empty()) continue;
     out << "| " << fmt(pr.rpm) << " | " << fmt(froude, "%.3g") << " | " << votes << " | " << pr.regime << " | "
-        << (majority == pr.regime ? "yes" : "no") << " | " << froudeBandRegimes(froude) << " |\n";
+        << (majority == pr.regime ? "yes" : majority.find(pr.regime) != std::string::npos ? "not resolved" : "no") << " | " << froudeBandRegimes(froude) << " |\n";
   }
   out << (j.single ? "\n## Uncertainty of one bed\n\n" : "\n## Bed-to-bed noise\n\n");
   if (j.single) {

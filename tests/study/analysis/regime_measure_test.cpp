@@ -99,9 +99,10 @@ TEST(RegimeMeasure, BedAtRestInTheDrumIsSlumping) {
 }
 
 TEST(RegimeMeasure, LayerSlidingDownAFlatSurfaceIsRolling) {
-  // Paper's drum scaled down and a very small one (R = 10 mm, 2 mm beads: only ~3 surface
-  // beads per third of the chord): in both the flat surface's roughness stays below the bend
-  // threshold and the continuous layer keeps every frame flowing.
+  // Paper's drum scaled down: the flat surface is resolved flat, rolling. A very small drum
+  // (R = 10 mm, 2 mm beads: only ~3 surface beads per third of the chord) cannot resolve its
+  // shape (bend 5.9 +- 8.2 deg): "rolling or cascading". In both the continuous layer keeps
+  // every frame flowing.
   for (const auto& [R, d] : {std::pair{kR, 1e-3}, std::pair{0.01, 2e-3}}) {
     std::vector<Scene> frames;
     for (int i = 0; i < 12; ++i) {
@@ -112,7 +113,8 @@ TEST(RegimeMeasure, LayerSlidingDownAFlatSurfaceIsRolling) {
     EXPECT_GT(f.flowing, 0.05) << R;
     EXPECT_EQ(f.airborne, 0.0) << R;
     const RegimeResult r = classifyRegime(measureFrames(frames, R), kOmega);
-    EXPECT_EQ(r.regime, "rolling") << R << ": bend " << r.bend_deg << " +- " << r.bendNoise_deg;
+    EXPECT_EQ(r.regime, R == kR ? "rolling" : "rolling or cascading")
+        << R << ": bend " << r.bend_deg << " +- " << r.bendNoise_deg;
     EXPECT_EQ(r.restFraction, 0.0) << R;
   }
 }
@@ -343,12 +345,26 @@ TEST(RegimeMeasure, DecisionOrder) {
   const RegimeResult w = classifyRegime(wobbly, kOmega);
   EXPECT_DOUBLE_EQ(w.bend_deg, 12.0);  // 42 - 30
   // Scatter: lower {30, 34, 26} sd 4, upper {42, 38, 46} sd 4 -> SE 4/sqrt(3) each (above the
-  // fits' sqrt(3 * 0.25) / 3); noise = sqrt(2) * 4 / sqrt(3) = 3.27, 3 x = 9.8 < 12: cascading.
+  // fits' sqrt(3 * 0.25) / 3); noise = sqrt(2) * 4 / sqrt(3) = 3.27: 12 - 1.96 x 3.27 = 5.6 > 5,
+  // cascading.
   EXPECT_NEAR(w.bendNoise_deg, std::sqrt(2.0) * 4 / std::sqrt(3.0), 1e-12);
   EXPECT_EQ(w.regime, "cascading");
   RegimeCriteria strict;
-  strict.bendNoiseFactor = 4;  // 13.1 > 12
-  EXPECT_EQ(classifyRegime(wobbly, kOmega, strict).regime, "rolling");
+  strict.bendNoiseFactor = 4;  // 12 - 13.1 < 5 < 12 + 13.1: the shape is not resolved
+  EXPECT_EQ(classifyRegime(wobbly, kOmega, strict).regime, "rolling or cascading");
+  // Flat is rolling only when resolved below 5 deg. Lower third {33, 31, 35}: mean 33, SE 2/sqrt(3);
+  // middle 35 throughout (SE from the fits, sqrt(3 * 0.25) / 3): bend 2, noise
+  // sqrt(4/3 + 1/12) = 1.19, 2 + 1.96 x 1.19 = 4.33 < 5: rolling.
+  std::vector<RegimeFrame> rough = {frame(0, 0.2, 0, 33, 35, 34), frame(0, 0.2, 0, 31, 35, 34),
+                                    frame(0, 0.2, 0, 35, 35, 34)};
+  const RegimeResult ro = classifyRegime(rough, kOmega);
+  EXPECT_DOUBLE_EQ(ro.bend_deg, 2.0);
+  EXPECT_NEAR(ro.bendNoise_deg, std::sqrt(4.0 / 3 + 1.0 / 12), 1e-12);
+  EXPECT_EQ(ro.regime, "rolling");
+  // Lower third {33, 29, 37}: SE 4/sqrt(3), noise sqrt(16/3 + 1/12) = 2.33, 2 + 4.56 > 5 > 2 - 4.56.
+  rough[1].thirdAngle_deg[0] = 29;
+  rough[2].thirdAngle_deg[0] = 37;
+  EXPECT_EQ(classifyRegime(rough, kOmega).regime, "rolling or cascading");
 }
 
 TEST(RegimeMeasure, RejectsBadInputNamingTheArgument) {
