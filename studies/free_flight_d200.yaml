@@ -19,5 +19,5 @@ analysis:
   steady_state_revolutions: 0.5
 
 matrix:
-  drum.paper_rpm: [80]
+  drum.paper_rpm: [56, 80]
   fill.volume_ratio: [1]
