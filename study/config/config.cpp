@@ -620,9 +620,11 @@ int strayCommaLine(const std::string& text) {
 // a child process with a time limit; only a text that parses there, in time, is parsed here.
 void requireYamlParserFinishes(const std::string& path, const std::string& text) {
   constexpr int kLimit_ms = 2000;  // a study file parses in milliseconds
-  // A text found hanging is refused at once the next time (one file is read by several loaders).
+  // A text found hanging is refused at once the next time, and one found to finish is not
+  // forked for again (one file is read by several loaders; under the fuzzer's sanitizers a fork
+  // costs ~20 ms, most of fuzz_yaml's time per input).
   static std::mutex hungMutex;
-  static std::set<std::uint64_t> hung;
+  static std::set<std::uint64_t> hung, finishes;
   const std::uint64_t key = fnv1a64(text);
   const std::string tooLong = path + ": YAML syntax error: the YAML parser (yaml-cpp) did not finish within " +
                               std::to_string(kLimit_ms / 1000) + " s on this file; it loops on some malformed " +
@@ -630,6 +632,7 @@ void requireYamlParserFinishes(const std::string& path, const std::string& text)
   {
     std::lock_guard<std::mutex> lock(hungMutex);
     if (hung.count(key)) throw StudyError(tooLong);
+    if (finishes.count(key)) return;
   }
   const pid_t pid = ::fork();
   if (pid < 0) return;  // no child to spare: parse without the guard
@@ -656,11 +659,14 @@ void requireYamlParserFinishes(const std::string& path, const std::string& text)
     }
     ::usleep(1000);
   }
-  if (WIFSIGNALED(status)) {
-    throw StudyError(path + ": YAML syntax error: the YAML parser (yaml-cpp) crashed on this file (signal " +
-                     std::to_string(WTERMSIG(status)) + "), as it does on some malformed or deeply nested YAML: " +
-                     "check the file's syntax");
+  if (!WIFSIGNALED(status)) {
+    std::lock_guard<std::mutex> lock(hungMutex);
+    finishes.insert(key);
+    return;
   }
+  throw StudyError(path + ": YAML syntax error: the YAML parser (yaml-cpp) crashed on this file (signal " +
+                   std::to_string(WTERMSIG(status)) + "), as it does on some malformed or deeply nested YAML: " +
+                   "check the file's syntax");
 }
 
 // The line of the '---' that starts the second document (a first '---' may open the first).
