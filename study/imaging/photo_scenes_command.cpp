@@ -60,7 +60,21 @@ struct MethodScore {
   double seconds = 0;
 };
 
+// Recognition of the default method's detections against other truths: the visible-share rule
+// (a bead counts as visible when rays hit it first over this share of its disc) and the match
+// radius (x the bead's radius), each swept with the other at its default (0.5, 1.0).
+// matchRadiusFactor 0: a detection recognises the visible bead whose pixels it lies on (the ray
+// cast's first hit at the detection's pixel), as a person checking a marked photo would judge it.
+struct TruthSweepPoint {
+  double minVisibleFraction = 0.5, matchRadiusFactor = 1.0;
+  int visibleBig = 0, visibleSmall = 0;
+  double big = 0, small = 0;
+};
+const double kVisibleShares[] = {0.25, 0.5, 0.75, 0.9};
+const double kMatchRadii[] = {1.0, 1.5};
+
 struct LookResult {
+  std::vector<TruthSweepPoint> truthSweep;  // the default method's, on clean looks
   SceneLook look;
   int visibleBig = 0, visibleSmall = 0;
   double trueAngle_deg = NAN;
@@ -134,6 +148,48 @@ LookResult scoreLook(const SceneLook& look, const BedFrame& bed, const fs::path&
     render::writePng(validationFigure(annotated), out / (look.stem + "_" + methodName(o.method) + ".png"));
     r.visibleBig = s.scored.table.whole.trueBig;
     r.visibleSmall = s.scored.table.whole.trueSmall;
+    if (look.clean && o.method == defaultPhotoMethod(!look.gray)) {
+      auto point = [&](double share, double radius) {
+        std::vector<TrueBead> beads = visibleBeads(photo, frame, share);
+        const std::vector<int> match =
+            matchDetections(beads, s.scored.table.detections, radius, picture.width, picture.height);
+        const RecognitionCounts c =
+            countInWindow(beads, s.scored.table.detections, match, 0, 0, picture.width, picture.height);
+        r.truthSweep.push_back({share, radius, c.trueBig, c.trueSmall, c.bigRecognition(), c.smallRecognition()});
+      };
+      for (double share : kVisibleShares) point(share, 1.0);
+      for (double radius : kMatchRadii) if (radius != 1.0) point(0.5, radius);
+      // On the bead's visible pixels.
+      {
+        std::vector<TrueBead> beads;
+        std::vector<int> trueOf(photo.beads.size(), -1);
+        for (const TrueBead& b : visibleBeads(photo, frame, 0.5)) beads.push_back(b);
+        for (std::size_t k = 0, n = 0; k < photo.beads.size(); ++k) {
+          if (photo.visibility.visible(k, 0.5)) trueOf[k] = static_cast<int>(n++);
+        }
+        const auto& dets = s.scored.table.detections;
+        std::vector<int> match(dets.size(), -1);
+        const Visibility& v = photo.visibility;
+        for (std::size_t d = 0; d < dets.size(); ++d) {
+          const int x = static_cast<int>(std::floor(dets[d].x_px)), y = static_cast<int>(std::floor(dets[d].y_px));
+          if (x < 0 || y < 0 || x >= v.width_px || y >= v.height_px) continue;
+          const int k = v.firstHit[static_cast<std::size_t>(y) * v.width_px + x];
+          if (k < 0 || trueOf[static_cast<std::size_t>(k)] < 0) continue;
+          const int b = trueOf[static_cast<std::size_t>(k)];
+          // One detection per bead: the one nearest its apparent centre.
+          if (beads[b].match >= 0) {
+            const Detection& o = dets[static_cast<std::size_t>(beads[b].match)];
+            if (std::hypot(o.x_px - beads[b].x_px, o.y_px - beads[b].y_px) <=
+                std::hypot(dets[d].x_px - beads[b].x_px, dets[d].y_px - beads[b].y_px)) continue;
+            match[static_cast<std::size_t>(beads[b].match)] = -1;
+          }
+          beads[b].match = static_cast<int>(d);
+          match[d] = b;
+        }
+        const RecognitionCounts c = countInWindow(beads, dets, match, 0, 0, picture.width, picture.height);
+        r.truthSweep.push_back({0.5, 0.0, c.trueBig, c.trueSmall, c.bigRecognition(), c.smallRecognition()});
+      }
+    }
   }
   return r;
 }
@@ -194,12 +250,59 @@ std::string tableText(const std::vector<LookResult>& results) {
   return o.str();
 }
 
+std::string num(double v, int digits) {
+  if (!std::isfinite(v)) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
+// The index measures beside the relative error of M (photo_validate.h, validation.h).
+std::string indexTableText(const std::vector<LookResult>& results) {
+  std::ostringstream o;
+  o << "Each method cell: bright-spot \\| bead-body.\n\n"
+       "| look | M_vis | shuffled floor (mean +- sd) | \\|M_img - M_vis\\| | \\|M_img - M_vis\\| / M_vis | "
+       "cell conc. error, mean \\|c_img - c_vis\\| / c_vis | cell conc. error, rms (units of M) | "
+       "sub-image conc. error (19 x 150 px) |\n|---|---|---|---|---|---|---|---|\n";
+  for (const LookResult& r : results) {
+    const auto& m = r.method;
+    const MethodScore& any = m[1].scored.method.failure.empty() ? m[1] : m[0];
+    o << "| " << r.look.label << " | " << num(any.scored.table.visibleIndex.weightedLacey, 4) << " | "
+      << num(any.scored.shuffledIndexMean, 4) << " +- " << num(any.scored.shuffledIndexSd, 4) << " | "
+      << pair(m, [](const MethodScore& s) { return num(s.scored.table.visibleIndexError, 4); }) << " | "
+      << pair(m, [](const MethodScore& s) { return pct(s.scored.visibleIndexRelativeError); }) << " | "
+      << pair(m, [](const MethodScore& s) { return pct(s.scored.cells.meanRelative); }) << " | "
+      << pair(m, [](const MethodScore& s) { return num(s.scored.cells.rms, 4); }) << " | "
+      << pair(m, [](const MethodScore& s) { return pct(s.scored.table.subImageMeanConcentrationError); })
+      << " |\n";
+  }
+  return o.str();
+}
+
+// The default method's recognition against other truth rules, on the clean looks.
+std::string truthSweepText(const std::vector<LookResult>& results) {
+  std::ostringstream o;
+  o << "| look (default method) | visible share >= | match within x radius | visible big / small | "
+       "recognition big | recognition small |\n|---|---|---|---|---|---|\n";
+  for (const LookResult& r : results) {
+    for (const TruthSweepPoint& p : r.truthSweep) {
+      o << "| " << r.look.label << " (" << methodName(defaultPhotoMethod(!r.look.gray)) << ") | "
+        << num(p.minVisibleFraction, 2) << " | "
+        << (p.matchRadiusFactor > 0 ? num(p.matchRadiusFactor, 1) : std::string("on its visible pixels")) << " | " << p.visibleBig
+        << " / " << p.visibleSmall << " | " << pct(p.big) << " | " << pct(p.small) << " |\n";
+    }
+  }
+  return o.str();
+}
+
 std::string csvText(const std::vector<LookResult>& results) {
   std::ostringstream o;
   o << "look,label,px_per_mm,clean,visible_big,visible_small,method,big_recognition,small_recognition,"
        "big_seen_as_small,small_seen_as_big,unmatched_detections,small_concentration_error,"
        "image_index,visible_index,index_relative_error,repose_angle_deg,true_repose_angle_deg,"
-       "ambiguous_share,warnings,origin,failure,drum_finder_failure\n";
+       "ambiguous_share,warnings,origin,failure,drum_finder_failure,index_error,shuffled_index_mean,"
+       "shuffled_index_sd,cell_concentration_error,cell_concentration_rms,cells,"
+       "subimage_concentration_error\n";
   for (const LookResult& r : results) {
     for (const MethodScore& s : r.method) {
       const RecognitionCounts& w = s.scored.table.whole;
@@ -212,7 +315,11 @@ std::string csvText(const std::vector<LookResult>& results) {
         << ',' << fmt(s.scored.visibleIndexRelativeError) << ',' << fmt(s.angle_deg) << ','
         << fmt(r.trueAngle_deg) << ',' << fmt(s.scored.method.check.ambiguousShare) << ','
         << s.scored.method.check.warnings.size() << ',' << analysis::csvText(s.scored.method.origin) << ','
-        << analysis::csvText(s.scored.method.failure) << ',' << analysis::csvText(s.drumFinderFailure) << '\n';
+        << analysis::csvText(s.scored.method.failure) << ',' << analysis::csvText(s.drumFinderFailure) << ','
+        << fmt(s.scored.table.visibleIndexError) << ',' << fmt(s.scored.shuffledIndexMean) << ','
+        << fmt(s.scored.shuffledIndexSd) << ',' << fmt(s.scored.cells.meanRelative) << ','
+        << fmt(s.scored.cells.rms) << ',' << s.scored.cells.cells << ','
+        << fmt(s.scored.table.subImageMeanConcentrationError) << '\n';
     }
   }
   return o.str();
@@ -280,7 +387,9 @@ int photoScenesCommand(const std::vector<std::string>& args) {
   std::ostringstream md;
   md << "# Both methods on POV-Ray scenes of a " << fmt(2000 * beds[0].drumRadius_m) << " mm drum\n\n"
      << tableText(results) << "\n" << results.size() << " looks in " << fmt(std::round(seconds))
-     << " s (POV-Ray included).\n";
+     << " s (POV-Ray included).\n\n## The index, measured three ways\n\n"
+     << indexTableText(results) << "\n## The default method against other truth rules (clean looks)\n\n"
+     << truthSweepText(results);
   writeText(out / "scene_table.md", md.str());
   writeText(out / "scene_table.csv", csvText(results));
   std::cout << md.str();

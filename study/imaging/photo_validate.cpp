@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <numeric>
+#include <random>
 #include <stdexcept>
 
 #include "study/imaging/body_reading.h"
@@ -65,7 +67,7 @@ namespace {
 // layer, on the image's grid.
 void truthIndices(const PovrayPhoto& photo, const BedFrame& frame,
                   const PhotoValidateOptions& options, const ImageMixingOptions& mixing,
-                  PhotoValidation& t) {
+                  PhotoValidation& t, double& shuffledMean, double& shuffledSd) {
   std::vector<Eigen::Vector2d> xy;
   std::vector<double> d;
   std::vector<std::uint8_t> small;
@@ -78,6 +80,26 @@ void truthIndices(const PovrayPhoto& photo, const BedFrame& frame,
   }
   const double dSmallRef = analysis::meanSmallDiameter(frame.diameter_m, frame.isSmall);
   t.visibleIndex = analysis::mixingIndex(xy, d, small, frame.drumRadius_m, dSmallRef, mixing.grid);
+  // The shuffled floor: classes (diameter and species together) permuted among the positions.
+  std::mt19937_64 rng(28);
+  std::vector<std::size_t> order(xy.size());
+  std::vector<double> ds(xy.size());
+  std::vector<std::uint8_t> ss(xy.size());
+  double sum = 0, sum2 = 0;
+  for (int k = 0; k < ScoredPhoto::kShuffles; ++k) {
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::shuffle(order.begin(), order.end(), rng);
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      ds[i] = d[order[i]];
+      ss[i] = small[order[i]];
+    }
+    const double m = analysis::mixingIndex(xy, ds, ss, frame.drumRadius_m, dSmallRef, mixing.grid).weightedLacey;
+    sum += m;
+    sum2 += m * m;
+  }
+  const double n = ScoredPhoto::kShuffles;
+  shuffledMean = sum / n;
+  shuffledSd = std::sqrt(std::max(0.0, (sum2 - sum * sum / n) / (n - 1)));
   const analysis::LayerMixing layers = analysis::bulkAndSurfaceMixing(
       frame.position_m, frame.diameter_m, frame.isSmall, frame.drumRadius_m, frame.drumLength_m,
       dSmallRef, mixing.grid, options.surface);
@@ -115,7 +137,8 @@ ScoredPhoto scorePhoto(const render::Image& picture, const PovrayPhoto& photo,
       ? std::abs(t.smallConcentrationImage - t.smallConcentrationTrue) / t.smallConcentrationTrue
       : 0.0;
   t.imageIndex = imageMixingIndex(t.detections, t.drum, mixing);
-  truthIndices(photo, frame, options, mixing, t);
+  truthIndices(photo, frame, options, mixing, t, s.shuffledIndexMean, s.shuffledIndexSd);
+  s.cells = cellConcentrationError(beads, t.detections, t.drum, mixing);
   t.visibleIndexError = std::abs(t.imageIndex.weightedLacey - t.visibleIndex.weightedLacey);
   t.indexError = std::abs(t.imageIndex.weightedLacey - t.surfaceIndex.weightedLacey);
   t.indexRelativeError = relativeIndexError(t.indexError, t.surfaceIndex.weightedLacey);

@@ -70,6 +70,15 @@ struct ScoredPhoto {
   MethodRun method;
   PhotoValidation table;       // photo and drum fields: the method's
   double visibleIndexRelativeError = 0;
+  // Beside that relative error, two better-conditioned measures of the index (a settled bed's M
+  // is near its floor, where a relative error of M is ill-conditioned): the cell-by-cell small
+  // concentration error on the index's own grid (validation.h), and the floor itself, M of the
+  // visible beads with their classes (diameter and species together) shuffled among their
+  // positions, mean and standard deviation over kShuffles shuffles of a fixed seed: an
+  // |M_img - M_vis| within the floor's deviation is within what chance alone puts into M.
+  static constexpr int kShuffles = 16;
+  CellConcentrationError cells;
+  double shuffledIndexMean = 0, shuffledIndexSd = 0;
   double drumCentreError_px = 0, drumRadiusError_px = 0;  // against the camera's own circle
 };
 ScoredPhoto scorePhoto(const render::Image& picture, const PovrayPhoto& photo,

@@ -46,6 +46,54 @@ double smallConcentration(int nSmall, int nBig, const ImageMixingOptions& m) {
   return vs + vb > 0 ? vs / (vs + vb) : 0.0;
 }
 
+CellConcentrationError cellConcentrationError(std::span<const TrueBead> beads,
+                                              std::span<const Detection> detections,
+                                              const DrumCircle& drum,
+                                              const ImageMixingOptions& mixing) {
+  const analysis::MixingGrid& g = mixing.grid;
+  const double R = mixing.drumRadius_m, s = drum.radius_px / R;
+  const int n = static_cast<int>(std::ceil((2 * R + g.offsetX_m) / g.cellSize_m)) + 1;
+  const int m = static_cast<int>(std::ceil((2 * R + g.offsetY_m) / g.cellSize_m)) + 1;
+  // Per cell: visible small, visible big, detected small, detected big.
+  std::vector<std::array<int, 4>> counts(static_cast<std::size_t>(n) * m, {0, 0, 0, 0});
+  auto cellOf = [&](double x_px, double y_px) -> long {
+    const double x = (x_px - drum.centreX_px) / s, y = -(y_px - drum.centreY_px) / s;
+    const int i = static_cast<int>(std::floor((x + R + g.offsetX_m) / g.cellSize_m));
+    const int j = static_cast<int>(std::floor((y + R + g.offsetY_m) / g.cellSize_m));
+    if (i < 0 || j < 0 || i >= n || j >= m) return -1;
+    return static_cast<long>(j) * n + i;
+  };
+  for (const TrueBead& b : beads) {
+    const long c = cellOf(b.x_px, b.y_px);
+    if (c >= 0) counts[static_cast<std::size_t>(c)][b.small ? 0 : 1]++;
+  }
+  for (const Detection& d : detections) {
+    const long c = cellOf(d.x_px, d.y_px);
+    if (c >= 0) counts[static_cast<std::size_t>(c)][d.beadClass == BeadClass::Small ? 2 : 3]++;
+  }
+  const double bigEquivalents = std::pow(mixing.bigDiameter_m / mixing.smallDiameter_m, 3.0);
+  CellConcentrationError e;
+  double relSum = 0, sq = 0, weight = 0;
+  int relCells = 0;
+  for (const auto& c : counts) {
+    const double k = c[0] + c[1] * bigEquivalents;
+    if (k < g.minOccupancy || k <= 0) continue;
+    const double cVis = smallConcentration(c[0], c[1], mixing);
+    const double cImg = smallConcentration(c[2], c[3], mixing);
+    ++e.cells;
+    sq += k * (cImg - cVis) * (cImg - cVis);
+    weight += k;
+    if (cVis > 0) {
+      relSum += std::abs(cImg - cVis) / cVis;
+      ++relCells;
+    }
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  e.rms = weight > 0 ? std::sqrt(sq / weight) : nan;
+  e.meanRelative = relCells > 0 ? relSum / relCells : nan;
+  return e;
+}
+
 std::vector<int> matchDetections(std::vector<TrueBead>& beads,
                                  std::span<const Detection> detections, double factor,
                                  int width_px, int height_px) {

@@ -121,6 +121,26 @@ RecognitionCounts countInWindow(std::span<const TrueBead> beads,
 // Small-particle volume fraction from counts, with the nominal diameters of `mixing`.
 double smallConcentration(int nSmall, int nBig, const ImageMixingOptions& mixing);
 
+// The small concentration cell by cell on the mixing index's own grid (mixing.grid: cells of
+// cellSize_m, corner at (-R - offsetX_m, -R - offsetY_m)), from the visible beads' counts and
+// from the detections' counts, both with the nominal diameters (as smallConcentration: only the
+// counts differ), each placed by its pixel position through the drum circle. The cells used are
+// those where the visible beads give at least grid.minOccupancy equivalent small beads (the
+// index's own rule). Why beside |M_img - M_vis| / M_vis: M is the weighted spread of these cells'
+// concentrations about their mean, so |M_img - M_vis| <= rms below (triangle inequality, the
+// same weights and mean) and a relative error of M is ill-conditioned where M is near its floor
+// (a nearly random bed); the cells' own error is not.
+struct CellConcentrationError {
+  int cells = 0;
+  double meanRelative = 0;  // mean over the cells of |c_img - c_vis| / c_vis (NaN: no cell)
+  double rms = 0;           // sqrt(sum k (c_img - c_vis)^2 / sum k), k: the cell's visible
+                            //   equivalents; in the units of M (NaN: no cell)
+};
+CellConcentrationError cellConcentrationError(std::span<const TrueBead> beads,
+                                              std::span<const Detection> detections,
+                                              const DrumCircle& drum,
+                                              const ImageMixingOptions& mixing);
+
 // Random square windows inside the drum circle (shrunk by margin_px) holding at least minBeads
 // true beads, drawn with a fixed seed: at least `count` of them, and more (up to maxCount)
 // until the totals reach minBig true big and minSmall true small beads; non-overlapping when

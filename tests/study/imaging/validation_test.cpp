@@ -154,3 +154,37 @@ TEST(Validation, RelativeErrorOfAnUndefinedIndexIsUndefined) {
   EXPECT_DOUBLE_EQ(drumseg::imaging::relativeIndexError(0.01, 0.1), 0.1);
   EXPECT_EQ(drumseg::imaging::relativeIndexError(0.01, 0.0), 0.0);
 }
+
+// Two cells of the index's grid (10 mm, a 100 mm drum at 5.76 px/mm: cells of 57.6 px from the
+// drum square's corner at (192, 12) px). Cell (5, 5) holds 20 small + 2 big visible beads, all
+// detected; cell (3, 4) 30 small + 3 big, of which 24 small + 3 big detected. With the nominal
+// diameters (volumes 0.85^3 = 0.614125 and 1.8^3 = 5.832 mm^3, a big bead = 9.49644 equivalents):
+// cell (3, 4): c_vis = 18.42375 / 35.91975 = 0.512914, c_img = 14.739 / 32.235 = 0.457236,
+// |dc| / c_vis = 0.108553; mean over the two cells 0.054276; rms weighted by the visible
+// equivalents (38.9929 and 58.4893): 0.055678 x sqrt(58.4893 / 97.4822) = 0.043128.
+TEST(Validation, CellConcentrationErrorOnTheIndexGrid) {
+  imaging::ImageMixingOptions mixing;
+  mixing.drumRadius_m = 0.05;
+  const imaging::DrumCircle drum{480, 300, 288};
+  std::vector<imaging::TrueBead> beads;
+  std::vector<imaging::Detection> detections;
+  auto put = [&](double x, double y, int small, int big, int smallFound, int bigFound) {
+    for (int k = 0; k < small + big; ++k) beads.push_back({x + 0.1 * k, y, 2.4, k < small});
+    for (int k = 0; k < smallFound + bigFound; ++k) {
+      imaging::Detection d;
+      d.x_px = x + 0.1 * k;
+      d.y_px = y;
+      d.beadClass = k < smallFound ? imaging::BeadClass::Small : imaging::BeadClass::Big;
+      detections.push_back(d);
+    }
+  };
+  put(500, 280, 20, 2, 20, 2);  // x = +3.5 mm, y = +3.5 mm: cell (5, 5)
+  put(410, 330, 30, 3, 24, 3);  // x = -12.2 mm, y = -5.2 mm: cell (3, 4)
+  const imaging::CellConcentrationError e = imaging::cellConcentrationError(beads, detections, drum, mixing);
+  EXPECT_EQ(e.cells, 2);
+  EXPECT_NEAR(e.meanRelative, 0.054276, 2e-6);
+  EXPECT_NEAR(e.rms, 0.043128, 2e-6);
+  // A cell under the index's 10 equivalents (5 small beads) is left out, as the index leaves it.
+  put(700, 300, 5, 0, 0, 0);
+  EXPECT_EQ(imaging::cellConcentrationError(beads, detections, drum, mixing).cells, 2);
+}
