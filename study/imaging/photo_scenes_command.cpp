@@ -145,7 +145,17 @@ LookResult scoreLook(const SceneLook& look, const BedFrame& bed, const fs::path&
     PhotoValidation annotated = s.scored.table;
     annotated.photo = picture;
     annotated.subImageCorners.clear();
-    render::writePng(validationFigure(annotated), out / (look.stem + "_" + methodName(o.method) + ".png"));
+    const render::Image figure = validationFigure(annotated);
+    render::writePng(figure, out / (look.stem + "_" + methodName(o.method) + ".png"));
+    // A 200 x 120 px window of the bed below the drum centre, 3x (the docs' crops), of the
+    // annotated picture and of the picture itself.
+    const double k = picture.height / 600.0;
+    const int cx = static_cast<int>(std::lround(s.scored.table.drum.centreX_px - 100 * k));
+    const int cy = static_cast<int>(std::lround(s.scored.table.drum.centreY_px + 90 * k));
+    const int cw = static_cast<int>(200 * k), ch = static_cast<int>(120 * k);
+    render::writePng(cropEnlarged(figure, cx, cy, cw, ch, 3),
+                     out / (look.stem + "_" + methodName(o.method) + "_crop.png"));
+    if (m == 0) render::writePng(cropEnlarged(picture, cx, cy, cw, ch, 3), out / (look.stem + "_crop.png"));
     r.visibleBig = s.scored.table.whole.trueBig;
     r.visibleSmall = s.scored.table.whole.trueSmall;
     if (look.clean && o.method == defaultPhotoMethod(!look.gray)) {

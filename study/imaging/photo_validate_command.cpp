@@ -199,18 +199,6 @@ void writeRobustnessFigure(const std::vector<RobustnessPoint>& points, const fs:
   render::writeChartGrid(context, panels, layout, path);
 }
 
-render::Image crop(const render::Image& in, int x0, int y0, int w, int h, int scale) {
-  render::Image out(w * scale, h * scale, 3);
-  for (int y = 0; y < h * scale; ++y) {
-    for (int x = 0; x < w * scale; ++x) {
-      const std::uint8_t* p = in.at(std::clamp(x0 + x / scale, 0, in.width - 1),
-                                    std::clamp(y0 + y / scale, 0, in.height - 1));
-      std::copy(p, p + 3, out.at(x, y));
-    }
-  }
-  return out;
-}
-
 std::string usage() {
   return "usage: drumseg photo-validate INPUT... [--frame K] [--out DIR] [--clean PNG]... [options]\n"
          "  The bright-spot method run as a user would on POV-Ray photos of frames (INPUT: a\n"
@@ -262,7 +250,7 @@ Tile makeTile(const std::string& input, long frameIndex, const std::string& clea
   PhotoValidation annotated = t.scored.table;
   annotated.photo = t.photo.picture;
   render::writePng(validationFigure(annotated), out / (t.stem + "_annotated.png"));
-  render::writePng(crop(t.photo.picture, annotated.calibrationX_px, annotated.calibrationY_px, 200, 120, 3),
+  render::writePng(cropEnlarged(t.photo.picture, annotated.calibrationX_px, annotated.calibrationY_px, 200, 120, 3),
                    out / (t.stem + "_crop.png"));
   return t;
 }

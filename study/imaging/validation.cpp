@@ -390,4 +390,16 @@ double relativeIndexError(double error, double truth) {
   return truth > 0 ? error / truth : 0.0;
 }
 
+render::Image cropEnlarged(const render::Image& in, int x0, int y0, int w, int h, int scale) {
+  render::Image out(w * scale, h * scale, 3);
+  for (int y = 0; y < h * scale; ++y) {
+    for (int x = 0; x < w * scale; ++x) {
+      const std::uint8_t* p = in.at(std::clamp(x0 + x / scale, 0, in.width - 1),
+                                    std::clamp(y0 + y / scale, 0, in.height - 1));
+      std::copy(p, p + 3, out.at(x, y));
+    }
+  }
+  return out;
+}
+
 }  // namespace drumseg::imaging

@@ -188,4 +188,8 @@ PhotoValidation validatePhotoMethod(std::span<const Eigen::Vector3d> position_m,
 // in white.
 render::Image validationFigure(const PhotoValidation& validation);
 
+// The w x h px window at (x0, y0) of `in` (RGB), enlarged scale x by pixel replication (the
+// docs' crops of annotated pictures); pixels outside `in` repeat its edge.
+render::Image cropEnlarged(const render::Image& in, int x0, int y0, int w, int h, int scale);
+
 }  // namespace drumseg::imaging
