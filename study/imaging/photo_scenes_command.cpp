@@ -70,11 +70,19 @@ struct TruthSweepPoint {
   int visibleBig = 0, visibleSmall = 0;
   double big = 0, small = 0;
 };
+// Recognition of the beads whose visible share lies in [lo, hi), matched as the table matches
+// (visible share >= 0.5, within one radius): where in the visible layer the misses are.
+struct VisibleBand {
+  double lo = 0, hi = 0;
+  int big = 0, small = 0, recognisedBig = 0, recognisedSmall = 0;
+};
+const double kBandEdges[] = {0.5, 0.75, 0.9, 1.01};
 const double kVisibleShares[] = {0.25, 0.5, 0.75, 0.9};
 const double kMatchRadii[] = {1.0, 1.5};
 
 struct LookResult {
   std::vector<TruthSweepPoint> truthSweep;  // the default method's, on clean looks
+  std::vector<VisibleBand> bands;           // the same
   SceneLook look;
   int visibleBig = 0, visibleSmall = 0;
   double trueAngle_deg = NAN;
@@ -169,6 +177,27 @@ LookResult scoreLook(const SceneLook& look, const BedFrame& bed, const fs::path&
       };
       for (double share : kVisibleShares) point(share, 1.0);
       for (double radius : kMatchRadii) if (radius != 1.0) point(0.5, radius);
+      // By visible share, matched as the table matches.
+      {
+        std::vector<TrueBead> beads = visibleBeads(photo, frame, 0.5);
+        std::vector<double> share;
+        for (std::size_t k = 0; k < photo.beads.size(); ++k) {
+          if (photo.visibility.visible(k, 0.5)) share.push_back(photo.visibility.visibleFraction(k));
+        }
+        const auto& dets = s.scored.table.detections;
+        matchDetections(beads, dets, 1.0, picture.width, picture.height);
+        for (std::size_t e = 0; e + 1 < std::size(kBandEdges); ++e) {
+          VisibleBand band{kBandEdges[e], kBandEdges[e + 1]};
+          for (std::size_t b = 0; b < beads.size(); ++b) {
+            if (share[b] < band.lo || share[b] >= band.hi) continue;
+            const bool ok = beads[b].match >= 0 &&
+                            (dets[static_cast<std::size_t>(beads[b].match)].beadClass == BeadClass::Small) == beads[b].small;
+            (beads[b].small ? band.small : band.big)++;
+            (beads[b].small ? band.recognisedSmall : band.recognisedBig) += ok ? 1 : 0;
+          }
+          r.bands.push_back(band);
+        }
+      }
       // On the bead's visible pixels.
       {
         std::vector<TrueBead> beads;
@@ -305,6 +334,20 @@ std::string truthSweepText(const std::vector<LookResult>& results) {
   return o.str();
 }
 
+std::string bandText(const std::vector<LookResult>& results) {
+  std::ostringstream o;
+  o << "| look (default method) | visible share | big: visible, recognised | small: visible, recognised |\n"
+       "|---|---|---|---|\n";
+  for (const LookResult& r : results) {
+    for (const VisibleBand& b : r.bands) {
+      o << "| " << r.look.label << " | " << num(b.lo, 2) << " - " << (b.hi > 1 ? std::string("1") : num(b.hi, 2))
+        << " | " << b.big << ", " << pct(b.big > 0 ? double(b.recognisedBig) / b.big : NAN) << " | " << b.small
+        << ", " << pct(b.small > 0 ? double(b.recognisedSmall) / b.small : NAN) << " |\n";
+    }
+  }
+  return o.str();
+}
+
 std::string csvText(const std::vector<LookResult>& results) {
   std::ostringstream o;
   o << "look,label,px_per_mm,clean,visible_big,visible_small,method,big_recognition,small_recognition,"
@@ -399,7 +442,8 @@ int photoScenesCommand(const std::vector<std::string>& args) {
      << tableText(results) << "\n" << results.size() << " looks in " << fmt(std::round(seconds))
      << " s (POV-Ray included).\n\n## The index, measured three ways\n\n"
      << indexTableText(results) << "\n## The default method against other truth rules (clean looks)\n\n"
-     << truthSweepText(results);
+     << truthSweepText(results) << "\n## The default method's recognition by visible share (clean looks)\n\n"
+     << bandText(results);
   writeText(out / "scene_table.md", md.str());
   writeText(out / "scene_table.csv", csvText(results));
   std::cout << md.str();
