@@ -85,10 +85,32 @@ cv::Mat bodyImage(const cv::Mat& gray, const cv::Mat& inside, const BodyOptions&
   return body / level;
 }
 
-// Step 3: per-pixel class shares from the a*b* chroma, 0 at gray pixels.
+// a - b wrapped into (-pi, pi].
+double hueDifference(double a, double b) {
+  double d = std::remainder(a - b, 2 * std::numbers::pi);
+  return d;
+}
+
+// Where a hue lies between the small class's hue (0) and the big class's (1), `arc` the signed
+// hue difference from small to big: the share along the arc, 0 or 1 (the nearer) off the arc.
+double huePosition(double hue, double hueSmall, double arc) {
+  if (std::abs(arc) < 1e-9) return 0.5;
+  const double phi = hueDifference(hue, hueSmall) / arc;  // 0 at small, 1 at big
+  if (phi >= 0 && phi <= 1) return phi;
+  // Off the arc: the nearer end, by angle.
+  const double toSmall = std::abs(hueDifference(hue, hueSmall));
+  const double toBig = std::abs(hueDifference(hue, hueSmall + arc));
+  return toBig < toSmall ? 1.0 : 0.0;
+}
+
+// Step 3: per-pixel class shares from the a*b* chroma, 0 at gray pixels. With bigHue, also the
+// pixel's position along the hue arc between the two classes' hues (CIE a*b* hue angle; 0 the
+// small class's, 1 the big class's), which step 5 asks of each centre: a dim pixel of a bead,
+// its edge against a dark gap, keeps its bead's hue but moves towards a* = b* = 0, which the
+// straight line between the two colours reads as the less saturated class's.
 // The chroma is smoothed over sigma_px first (sensor noise on each channel is chroma noise).
 void colourWeights(const cv::Mat& rgb, const ClassColours& c, double sigma_px, cv::Mat& big,
-                   cv::Mat& small) {
+                   cv::Mat& small, cv::Mat* bigHue = nullptr) {
   cv::Mat f, lab;
   rgb.convertTo(f, CV_32FC3, 1.0 / 255);
   cv::cvtColor(f, lab, cv::COLOR_RGB2Lab);
@@ -97,6 +119,9 @@ void colourWeights(const cv::Mat& rgb, const ClassColours& c, double sigma_px, c
   small.create(rgb.size(), CV_32F);
   const double dA = c.bigA - c.smallA, dB = c.bigB - c.smallB;
   const double d2 = std::max(dA * dA + dB * dB, 1e-9);
+  const double hueSmall = std::atan2(c.smallB, c.smallA), hueBig = std::atan2(c.bigB, c.bigA);
+  const double arc = hueDifference(hueBig, hueSmall);  // signed, small -> big
+  if (bigHue) bigHue->create(rgb.size(), CV_32F);
   // Gray (chroma below half the weaker class's chroma) counts less, to nothing at 0.
   const double chromaRef =
       0.5 * std::min(std::hypot(c.bigA, c.bigB), std::hypot(c.smallA, c.smallB));
@@ -107,6 +132,7 @@ void colourWeights(const cv::Mat& rgb, const ClassColours& c, double sigma_px, c
     for (int x = 0; x < rgb.cols; ++x) {
       const double a = p[x][1], b = p[x][2];
       const double t = std::clamp(((a - c.smallA) * dA + (b - c.smallB) * dB) / d2, 0.0, 1.0);
+      if (bigHue) bigHue->at<float>(y, x) = static_cast<float>(huePosition(std::atan2(b, a), hueSmall, arc));
       const double chroma = chromaRef > 0 ? std::min(1.0, std::hypot(a, b) / chromaRef) : 1.0;
       wb[x] = static_cast<float>(t * chroma);
       ws[x] = static_cast<float>((1 - t) * chroma);
@@ -178,7 +204,8 @@ cv::Mat blobResponse(const cv::Mat& image, double radius_px) {
 struct Candidate {
   double x = 0, y = 0, score = 0;
   BeadClass beadClass = BeadClass::Big;
-  double radius = 0;
+  double radius = 0;    // the LoG's (x sizeFactor or smallSizeFactor)
+  double apparent = 0;  // the class's apparent radius
 };
 
 // Offset of a parabola's vertex through (-1, a), (0, b), (1, c), within half a pixel.
@@ -188,7 +215,7 @@ double vertex(float a, float b, float c) {
 }
 
 void localMaxima(const cv::Mat& response, const cv::Mat& allowed, double radius_px,
-                 double peakFactor, double minScore, BeadClass cls,
+                 double apparent_px, double peakFactor, double minScore, BeadClass cls,
                  std::vector<Candidate>& out) {
   const int k = std::max(1, static_cast<int>(std::lround(peakFactor * radius_px)));
   cv::Mat dilated;
@@ -208,6 +235,7 @@ void localMaxima(const cv::Mat& response, const cv::Mat& allowed, double radius_
       c.score = r[x];
       c.beadClass = cls;
       c.radius = radius_px;
+      c.apparent = apparent_px;
       out.push_back(c);
     }
   }
@@ -239,6 +267,7 @@ void checkBodyOptions(const BodyOptions& o) {
   requireIn(o.illuminationSigmaFactor, 1, 100, "illuminationSigmaFactor");
   requireIn(o.bodyPercentile, 0.05, 1, "bodyPercentile");
   requireIn(o.sizeFactor, 0.3, 1.5, "sizeFactor");
+  requireIn(o.smallSizeFactor, 0.3, 1.5, "smallSizeFactor");
   requireIn(o.minContrast, 0, 10, "minContrast");
   requireIn(o.peakRadiusFactor, 0.1, 2, "peakRadiusFactor");
   requireIn(o.overlapFactor, 0, 1, "overlapFactor");
@@ -259,26 +288,31 @@ std::vector<Detection> detectBeadBodies(const render::Image& image, const DrumCi
   const cv::Mat body = bodyImage(gray, inside, o);
 
   // (Fresh Mats: assigning a product to a Mat that shares `body`'s buffer would overwrite it.)
-  cv::Mat bigImage, smallImage;
+  cv::Mat bigImage, smallImage, bigHue;
   if (colours.valid) {
     cv::Mat wBig, wSmall;
-    colourWeights(rgb, colours, kChromaSmoothing * o.smallRadius_px, wBig, wSmall);
+    colourWeights(rgb, colours, kChromaSmoothing * o.smallRadius_px, wBig, wSmall, &bigHue);
     cv::multiply(body, wBig, bigImage);
     cv::multiply(body, wSmall, smallImage);
   } else {
     bigImage = body;
     smallImage = body;
   }
-  const double bigR = o.sizeFactor * o.bigRadius_px, smallR = o.sizeFactor * o.smallRadius_px;
+  // Without colours the size test below compares the two scales' responses, each matched to its
+  // class's disc by the same factor; a smaller small scale under-responds to a whole small disc
+  // and lets the big scale win (a lone small disc read as big): one factor for both there.
+  const double smallFactor = colours.valid ? o.smallSizeFactor : o.sizeFactor;
+  const double bigR = o.sizeFactor * o.bigRadius_px, smallR = smallFactor * o.smallRadius_px;
   const cv::Mat rBig = blobResponse(bigImage, bigR);
   const cv::Mat rSmall = blobResponse(smallImage, smallR);
   // Without colours, the size test of step 5 compares the two scales on the same image.
   const cv::Mat rSmallOnBig = colours.valid ? blobResponse(body, smallR) : rSmall;
 
   std::vector<Candidate> candidates;
-  localMaxima(rBig, allowed, bigR, o.peakRadiusFactor, o.minContrast, BeadClass::Big, candidates);
-  localMaxima(rSmall, allowed, smallR, o.peakRadiusFactor, o.minContrast, BeadClass::Small,
+  localMaxima(rBig, allowed, bigR, o.bigRadius_px, o.peakRadiusFactor, o.minContrast, BeadClass::Big,
               candidates);
+  localMaxima(rSmall, allowed, smallR, o.smallRadius_px, o.peakRadiusFactor, o.minContrast,
+              BeadClass::Small, candidates);
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
 
@@ -292,6 +326,10 @@ std::vector<Detection> detectBeadBodies(const render::Image& image, const DrumCi
     const double bigHere = sampleAt(rBig, c.x, c.y);
     const double smallHere = sampleAt(rSmallOnBig, c.x, c.y);
     if (!colours.valid && c.beadClass == BeadClass::Big && bigHere <= smallHere) continue;
+    // With colours, a centre has its class's hue (nearer its own end of the hue arc): the small
+    // scale's maxima on a big bead's dim rim, which the straight-line shares half give to the
+    // small class, go.
+    if (colours.valid && (sampleAt(bigHue, c.x, c.y) >= 0.5) != (c.beadClass == BeadClass::Big)) continue;
     const int cx = static_cast<int>(c.x / cell), cy = static_cast<int>(c.y / cell);
     bool clash = false;
     for (int gy = std::max(0, cy - 1); gy <= std::min(gh - 1, cy + 1) && !clash; ++gy) {
@@ -301,7 +339,7 @@ std::vector<Detection> detectBeadBodies(const render::Image& image, const DrumCi
           // No two visible beads' centres closer than overlapFactor x (r_i + r_j) (the LoG radii), nor one inside
           // the other's disc (0.9 x the larger apparent radius): this also drops the small-scale
           // maxima that ring the inside of a big bead's edge.
-          const double rLarger = std::max(c.radius, k.radius) / o.sizeFactor;
+          const double rLarger = std::max(c.apparent, k.apparent);
           const double dmin = std::max(o.overlapFactor * (c.radius + k.radius), 0.9 * rLarger);
           if (std::hypot(c.x - k.x, c.y - k.y) < dmin) {
             clash = true;
@@ -327,7 +365,7 @@ std::vector<Detection> detectBeadBodies(const render::Image& image, const DrumCi
     d.x_px = c.x;
     d.y_px = c.y;
     d.beadClass = c.beadClass;
-    const double r = c.radius / o.sizeFactor;  // the apparent radius
+    const double r = c.apparent;
     d.area_px = static_cast<int>(std::lround(std::numbers::pi * r * r));
     d.peakGray = static_cast<int>(std::lround(sampleAt(gray, c.x, c.y)));
     d.ambiguous = ambiguous[i];
@@ -356,10 +394,11 @@ ScaleResponse classScaleResponse(const render::Image& image, const DrumCircle& d
   cv::multiply(body, colourClass == BeadClass::Big ? wBig : wSmall, weighted);
   ScaleResponse r;
   for (int k = 0; k < 2; ++k) {
-    const double radius = o.sizeFactor * (k == 0 ? o.bigRadius_px : o.smallRadius_px);
+    const double apparent = k == 0 ? o.bigRadius_px : o.smallRadius_px;
+    const double radius = (k == 0 ? o.sizeFactor : o.smallSizeFactor) * apparent;
     std::vector<Candidate> peaks;
-    localMaxima(blobResponse(weighted, radius), inside, radius, o.peakRadiusFactor, o.minContrast,
-                colourClass, peaks);
+    localMaxima(blobResponse(weighted, radius), inside, radius, apparent, o.peakRadiusFactor,
+                o.minContrast, colourClass, peaks);
     double sum = 0;
     for (const Candidate& c : peaks) sum += c.score;
     (k == 0 ? r.big : r.small) = peaks.empty() ? 0 : sum / static_cast<double>(peaks.size());

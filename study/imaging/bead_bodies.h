@@ -19,7 +19,8 @@
 //     at the other class's colour and at gray pixels: gaps, glints), so a neighbour of the
 //     other class counts as a gap.
 //  4. Each class's image filtered by the scale-normalised Laplacian of Gaussian at sigma =
-//     r / sqrt(2) (r = sizeFactor x the apparent radius), the scale at which a disc of radius r
+//     r / sqrt(2) (r = sizeFactor, for the small beads smallSizeFactor, x the apparent radius),
+//     the scale at which a disc of radius r
 //     gives its largest response
 //     (2/e x its contrast); local maxima within peakRadiusFactor x r, above minContrast
 //     (in units of the normalised body image), refined to sub-pixel by a parabola.
@@ -27,7 +28,12 @@
 //     centre lies within overlapFactor x (r_i + r_j) of one kept before, or inside its disc
 //     (0.9 x the larger apparent radius): no two visible beads overlap that much, and the
 //     small-scale maxima that ring the inside of a big bead's edge go. Without colours a big
-//     candidate must also respond more at the big scale than at the small one.
+//     candidate must also respond more at the big scale than at the small one; with colours its
+//     centre must have its class's hue (CIE a*b* hue angle nearer its class's than the other's):
+//     a big bead's rim dimmed against a gap keeps its hue but moves towards gray, which the
+//     shares of step 3 read as partly the less saturated class's colour, and the small scale
+//     found maxima there. Without colours both scales use sizeFactor (the size test compares
+//     the two responses, each matched to its class's disc).
 // Radii come from the drum's scale and the nominal diameters (bodyRadiiForDrum).
 #pragma once
 
@@ -55,9 +61,13 @@ struct BodyOptions {
   double illuminationSigmaFactor = 4; // the local mean's Gaussian, x r_big
   double bodyPercentile = 0.85;       // of the pixels above their local mean: the body level
   // The LoG scale and the spacing use this share of the apparent radius: in a packed bed the
-  // part of a bead that shows between its neighbours is smaller than its disc (tuned on the
-  // POV-Ray scenes of docs/photo_validation.md: 1.0 lost a tenth of the small beads).
+  // part of a bead that shows between its neighbours is smaller than its disc. sizeFactor for
+  // the big beads, smallSizeFactor for the small ones, which sit in the big ones' gaps and behind
+  // them (both tuned on the first look of docs/photo_validation.md, the other looks held out:
+  // 1.0 lost a tenth of the small beads; a small factor of 0.75 instead of 0.85 recognises 2.8
+  // points more of them there, 0.65 another 1.6 at 77 more false detections).
   double sizeFactor = 0.85;
+  double smallSizeFactor = 0.75;
   double minContrast = 0.12;          // a body's LoG response, in units of the clipped level
   double peakRadiusFactor = 0.4;      // local maxima within this x r
   double overlapFactor = 0.5;         // two kept beads' centres at least this x (r_i + r_j)

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include "study/imaging/bead_bodies.h"
@@ -56,7 +57,9 @@ TEST(BeadBodies, SeparateGrayDiscsFoundBySizeWithinHalfAPixel) {
 
 TEST(BeadBodies, PackedColouredDiscsFoundByColour) {
   const BodyOptions o = paperScale();
-  // Spacing 2 x the big radius + 3 px: neighbouring big discs 3 px apart. (Discs 0.6 px apart
+  // Spacing 2 x the big radius + 3 px: neighbouring big discs 3 px apart. (Without the hue test
+  // of step 5, the small scale at smallSizeFactor 0.75 found 4 maxima on golden discs' rims
+  // against the dark gaps, 4.9 px from their centres.) (Discs 0.6 px apart
   // are all found, of the right class, but their neighbours move a quarter of the centres by
   // 0.5-1 px: the LoG reaches over the gap.)
   const auto discs = testing::gridDiscs(480, 300, 288, 2 * o.bigRadius_px + 3, o.bigRadius_px,
@@ -65,6 +68,47 @@ TEST(BeadBodies, PackedColouredDiscsFoundByColour) {
   const LearntColours learnt = learnClassColours(image, kDrum, o);
   ASSERT_TRUE(learnt.colours.valid) << learnt.why;
   expectAllFound(discs, detectBeadBodies(image, kDrum, o, learnt.colours));
+}
+
+// Pairs of small discs of one colour touching (2% overlap, as in a settled bed), flat as glass
+// shows them (rim as bright as the centre: no dark outline between the two), with a big disc of
+// the other colour beside each pair: each small disc found within half a small radius of where
+// it was drawn, of its class, and nothing else (the two LoG scales, sizeFactor 0.85 for the big
+// and smallSizeFactor 0.75 for the small beads, resolve a touching pair into its two beads).
+TEST(BeadBodies, TouchingSmallPairsOfOneColourResolved) {
+  const BodyOptions o = paperScale();
+  std::vector<Disc> discs;
+  int k = 0;
+  for (double y = 60; y <= 540; y += 24) {
+    for (double x = 240; x <= 720; x += 24, ++k) {
+      if (std::hypot(x - 480, y - 300) > 250) continue;
+      const double a = (k % 4) * std::numbers::pi / 4;  // 0, 45, 90, 135 deg
+      const double h = 0.98 * o.smallRadius_px;
+      discs.push_back({x - h * std::cos(a), y - h * std::sin(a), o.smallRadius_px, {170, 90, 160}, false, 1.0});
+      discs.push_back({x + h * std::cos(a), y + h * std::sin(a), o.smallRadius_px, {170, 90, 160}, false, 1.0});
+      discs.push_back({x + 11, y + 1, o.bigRadius_px, {200, 160, 40}, true, 1.0});
+    }
+  }
+  ASSERT_GT(discs.size(), 900u);
+  const render::Image image = testing::discImage(960, 600, discs);
+  const LearntColours learnt = learnClassColours(image, kDrum, o);
+  ASSERT_TRUE(learnt.colours.valid) << learnt.why;
+  const auto found = detectBeadBodies(image, kDrum, o, learnt.colours);
+  EXPECT_EQ(found.size(), discs.size());
+  int far = 0, wrongClass = 0;
+  for (const Disc& d : discs) {
+    double best = 1e9;
+    const Detection* at = nullptr;
+    for (const Detection& f : found) {
+      const double r = std::hypot(f.x_px - d.x_px, f.y_px - d.y_px);
+      if (r < best) best = r, at = &f;
+    }
+    ASSERT_NE(at, nullptr);
+    far += best > 0.5 * d.r_px;
+    wrongClass += (at->beadClass == BeadClass::Big) != d.big;
+  }
+  EXPECT_EQ(far, 0);
+  EXPECT_EQ(wrongClass, 0);
 }
 
 TEST(BeadBodies, GlareLargerThanABeadIsNoBead) {
@@ -108,6 +152,14 @@ TEST(BeadBodies, OptionsOutOfRangeNamed) {
   o = paperScale();
   o.minContrast = -1;
   EXPECT_THROW(checkBodyOptions(o), std::invalid_argument);
+  o = paperScale();
+  o.smallSizeFactor = 0.2;
+  try {
+    checkBodyOptions(o);
+    FAIL() << "accepted smallSizeFactor 0.2";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("smallSizeFactor"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -17,6 +17,7 @@ struct Disc {
   double x_px = 0, y_px = 0, r_px = 0;
   std::array<double, 3> rgb{160, 160, 160};
   bool big = true;
+  double rimShade = 0.7;  // brightness at the rim, x the centre's (1: a flat disc, as glass)
 };
 
 inline render::Image discImage(int width, int height, const std::vector<Disc>& discs,
@@ -50,7 +51,7 @@ inline render::Image discImage(int width, int height, const std::vector<Disc>& d
         const Disc& d = discs[static_cast<std::size_t>(k)];
         const double sx = x + (s % 4 + 0.5) / 4, sy = y + (s / 4 + 0.5) / 4;
         const double q = std::min(1.0, std::hypot(sx - d.x_px, sy - d.y_px) / d.r_px);
-        const double shade = 0.7 + 0.3 * std::sqrt(1 - q * q);
+        const double shade = d.rimShade + (1 - d.rimShade) * std::sqrt(1 - q * q);
         for (int i = 0; i < 3; ++i) c[i] += d.rgb[i] * shade / 16;
       }
       std::uint8_t* p = image.at(x, y);
