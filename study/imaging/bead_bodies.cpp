@@ -132,7 +132,8 @@ void colourWeights(const cv::Mat& rgb, const ClassColours& c, double sigma_px, c
     for (int x = 0; x < rgb.cols; ++x) {
       const double a = p[x][1], b = p[x][2];
       const double t = std::clamp(((a - c.smallA) * dA + (b - c.smallB) * dB) / d2, 0.0, 1.0);
-      if (bigHue) bigHue->at<float>(y, x) = static_cast<float>(huePosition(std::atan2(b, a), hueSmall, arc));
+      if (bigHue)
+        bigHue->at<float>(y, x) = static_cast<float>(huePosition(std::atan2(b, a), hueSmall, arc));
       const double chroma = chromaRef > 0 ? std::min(1.0, std::hypot(a, b) / chromaRef) : 1.0;
       wb[x] = static_cast<float>(t * chroma);
       ws[x] = static_cast<float>((1 - t) * chroma);
@@ -309,8 +310,8 @@ std::vector<Detection> detectBeadBodies(const render::Image& image, const DrumCi
   const cv::Mat rSmallOnBig = colours.valid ? blobResponse(body, smallR) : rSmall;
 
   std::vector<Candidate> candidates;
-  localMaxima(rBig, allowed, bigR, o.bigRadius_px, o.peakRadiusFactor, o.minContrast, BeadClass::Big,
-              candidates);
+  localMaxima(rBig, allowed, bigR, o.bigRadius_px, o.peakRadiusFactor, o.minContrast,
+              BeadClass::Big, candidates);
   localMaxima(rSmall, allowed, smallR, o.smallRadius_px, o.peakRadiusFactor, o.minContrast,
               BeadClass::Small, candidates);
   std::stable_sort(candidates.begin(), candidates.end(),
@@ -329,7 +330,8 @@ std::vector<Detection> detectBeadBodies(const render::Image& image, const DrumCi
     // With colours, a centre has its class's hue (nearer its own end of the hue arc): the small
     // scale's maxima on a big bead's dim rim, which the straight-line shares half give to the
     // small class, go.
-    if (colours.valid && (sampleAt(bigHue, c.x, c.y) >= 0.5) != (c.beadClass == BeadClass::Big)) continue;
+    if (colours.valid && (sampleAt(bigHue, c.x, c.y) >= 0.5) != (c.beadClass == BeadClass::Big))
+      continue;
     const int cx = static_cast<int>(c.x / cell), cy = static_cast<int>(c.y / cell);
     bool clash = false;
     for (int gy = std::max(0, cy - 1); gy <= std::min(gh - 1, cy + 1) && !clash; ++gy) {

@@ -163,26 +163,30 @@ LookResult scoreLook(const SceneLook& look, const BedFrame& bed, const fs::path&
     const int cw = static_cast<int>(200 * k), ch = static_cast<int>(120 * k);
     render::writePng(cropEnlarged(figure, cx, cy, cw, ch, 3),
                      out / (look.stem + "_" + methodName(o.method) + "_crop.png"));
-    if (m == 0) render::writePng(cropEnlarged(picture, cx, cy, cw, ch, 3), out / (look.stem + "_crop.png"));
+    if (m == 0)
+      render::writePng(cropEnlarged(picture, cx, cy, cw, ch, 3), out / (look.stem + "_crop.png"));
     r.visibleBig = s.scored.table.whole.trueBig;
     r.visibleSmall = s.scored.table.whole.trueSmall;
     if (look.clean && o.method == defaultPhotoMethod(!look.gray)) {
       auto point = [&](double share, double radius) {
         std::vector<TrueBead> beads = visibleBeads(photo, frame, share);
-        const std::vector<int> match =
-            matchDetections(beads, s.scored.table.detections, radius, picture.width, picture.height);
-        const RecognitionCounts c =
-            countInWindow(beads, s.scored.table.detections, match, 0, 0, picture.width, picture.height);
-        r.truthSweep.push_back({share, radius, c.trueBig, c.trueSmall, c.bigRecognition(), c.smallRecognition()});
+        const std::vector<int> match = matchDetections(beads, s.scored.table.detections, radius,
+                                                       picture.width, picture.height);
+        const RecognitionCounts c = countInWindow(beads, s.scored.table.detections, match, 0, 0,
+                                                  picture.width, picture.height);
+        r.truthSweep.push_back(
+            {share, radius, c.trueBig, c.trueSmall, c.bigRecognition(), c.smallRecognition()});
       };
       for (double share : kVisibleShares) point(share, 1.0);
-      for (double radius : kMatchRadii) if (radius != 1.0) point(0.5, radius);
+      for (double radius : kMatchRadii)
+        if (radius != 1.0) point(0.5, radius);
       // By visible share, matched as the table matches.
       {
         std::vector<TrueBead> beads = visibleBeads(photo, frame, 0.5);
         std::vector<double> share;
         for (std::size_t k = 0; k < photo.beads.size(); ++k) {
-          if (photo.visibility.visible(k, 0.5)) share.push_back(photo.visibility.visibleFraction(k));
+          if (photo.visibility.visible(k, 0.5))
+            share.push_back(photo.visibility.visibleFraction(k));
         }
         const auto& dets = s.scored.table.detections;
         matchDetections(beads, dets, 1.0, picture.width, picture.height);
@@ -190,8 +194,9 @@ LookResult scoreLook(const SceneLook& look, const BedFrame& bed, const fs::path&
           VisibleBand band{kBandEdges[e], kBandEdges[e + 1]};
           for (std::size_t b = 0; b < beads.size(); ++b) {
             if (share[b] < band.lo || share[b] >= band.hi) continue;
-            const bool ok = beads[b].match >= 0 &&
-                            (dets[static_cast<std::size_t>(beads[b].match)].beadClass == BeadClass::Small) == beads[b].small;
+            const bool ok =
+                beads[b].match >= 0 && (dets[static_cast<std::size_t>(beads[b].match)].beadClass ==
+                                        BeadClass::Small) == beads[b].small;
             (beads[b].small ? band.small : band.big)++;
             (beads[b].small ? band.recognisedSmall : band.recognisedBig) += ok ? 1 : 0;
           }
@@ -210,7 +215,8 @@ LookResult scoreLook(const SceneLook& look, const BedFrame& bed, const fs::path&
         std::vector<int> match(dets.size(), -1);
         const Visibility& v = photo.visibility;
         for (std::size_t d = 0; d < dets.size(); ++d) {
-          const int x = static_cast<int>(std::floor(dets[d].x_px)), y = static_cast<int>(std::floor(dets[d].y_px));
+          const int x = static_cast<int>(std::floor(dets[d].x_px)),
+                    y = static_cast<int>(std::floor(dets[d].y_px));
           if (x < 0 || y < 0 || x >= v.width_px || y >= v.height_px) continue;
           const int k = v.firstHit[static_cast<std::size_t>(y) * v.width_px + x];
           if (k < 0 || trueOf[static_cast<std::size_t>(k)] < 0) continue;
@@ -219,14 +225,17 @@ LookResult scoreLook(const SceneLook& look, const BedFrame& bed, const fs::path&
           if (beads[b].match >= 0) {
             const Detection& o = dets[static_cast<std::size_t>(beads[b].match)];
             if (std::hypot(o.x_px - beads[b].x_px, o.y_px - beads[b].y_px) <=
-                std::hypot(dets[d].x_px - beads[b].x_px, dets[d].y_px - beads[b].y_px)) continue;
+                std::hypot(dets[d].x_px - beads[b].x_px, dets[d].y_px - beads[b].y_px))
+              continue;
             match[static_cast<std::size_t>(beads[b].match)] = -1;
           }
           beads[b].match = static_cast<int>(d);
           match[d] = b;
         }
-        const RecognitionCounts c = countInWindow(beads, dets, match, 0, 0, picture.width, picture.height);
-        r.truthSweep.push_back({0.5, 0.0, c.trueBig, c.trueSmall, c.bigRecognition(), c.smallRecognition()});
+        const RecognitionCounts c =
+            countInWindow(beads, dets, match, 0, 0, picture.width, picture.height);
+        r.truthSweep.push_back(
+            {0.5, 0.0, c.trueBig, c.trueSmall, c.bigRecognition(), c.smallRecognition()});
       }
     }
   }
@@ -300,19 +309,25 @@ std::string num(double v, int digits) {
 std::string indexTableText(const std::vector<LookResult>& results) {
   std::ostringstream o;
   o << "Each method cell: bright-spot \\| bead-body.\n\n"
-       "| look | M_vis | shuffled floor (mean +- sd) | \\|M_img - M_vis\\| | \\|M_img - M_vis\\| / M_vis | "
+       "| look | M_vis | shuffled floor (mean +- sd) | \\|M_img - M_vis\\| | \\|M_img - M_vis\\| / "
+       "M_vis | "
        "cell conc. error, mean \\|c_img - c_vis\\| / c_vis | cell conc. error, rms (units of M) | "
        "sub-image conc. error (19 x 150 px) |\n|---|---|---|---|---|---|---|---|\n";
   for (const LookResult& r : results) {
     const auto& m = r.method;
     const MethodScore& any = m[1].scored.method.failure.empty() ? m[1] : m[0];
-    o << "| " << r.look.label << " | " << num(any.scored.table.visibleIndex.weightedLacey, 4) << " | "
-      << num(any.scored.shuffledIndexMean, 4) << " +- " << num(any.scored.shuffledIndexSd, 4) << " | "
-      << pair(m, [](const MethodScore& s) { return num(s.scored.table.visibleIndexError, 4); }) << " | "
-      << pair(m, [](const MethodScore& s) { return pct(s.scored.visibleIndexRelativeError); }) << " | "
-      << pair(m, [](const MethodScore& s) { return pct(s.scored.cells.meanRelative); }) << " | "
-      << pair(m, [](const MethodScore& s) { return num(s.scored.cells.rms, 4); }) << " | "
-      << pair(m, [](const MethodScore& s) { return pct(s.scored.table.subImageMeanConcentrationError); })
+    o << "| " << r.look.label << " | " << num(any.scored.table.visibleIndex.weightedLacey, 4)
+      << " | " << num(any.scored.shuffledIndexMean, 4) << " +- "
+      << num(any.scored.shuffledIndexSd, 4) << " | "
+      << pair(m, [](const MethodScore& s) { return num(s.scored.table.visibleIndexError, 4); })
+      << " | "
+      << pair(m, [](const MethodScore& s) { return pct(s.scored.visibleIndexRelativeError); })
+      << " | " << pair(m, [](const MethodScore& s) { return pct(s.scored.cells.meanRelative); })
+      << " | " << pair(m, [](const MethodScore& s) { return num(s.scored.cells.rms, 4); }) << " | "
+      << pair(m,
+              [](const MethodScore& s) {
+                return pct(s.scored.table.subImageMeanConcentrationError);
+              })
       << " |\n";
   }
   return o.str();
@@ -327,8 +342,10 @@ std::string truthSweepText(const std::vector<LookResult>& results) {
     for (const TruthSweepPoint& p : r.truthSweep) {
       o << "| " << r.look.label << " (" << methodName(defaultPhotoMethod(!r.look.gray)) << ") | "
         << num(p.minVisibleFraction, 2) << " | "
-        << (p.matchRadiusFactor > 0 ? num(p.matchRadiusFactor, 1) : std::string("on its visible pixels")) << " | " << p.visibleBig
-        << " / " << p.visibleSmall << " | " << pct(p.big) << " | " << pct(p.small) << " |\n";
+        << (p.matchRadiusFactor > 0 ? num(p.matchRadiusFactor, 1)
+                                    : std::string("on its visible pixels"))
+        << " | " << p.visibleBig << " / " << p.visibleSmall << " | " << pct(p.big) << " | "
+        << pct(p.small) << " |\n";
     }
   }
   return o.str();
@@ -336,13 +353,15 @@ std::string truthSweepText(const std::vector<LookResult>& results) {
 
 std::string bandText(const std::vector<LookResult>& results) {
   std::ostringstream o;
-  o << "| look (default method) | visible share | big: visible, recognised | small: visible, recognised |\n"
+  o << "| look (default method) | visible share | big: visible, recognised | small: visible, "
+       "recognised |\n"
        "|---|---|---|---|\n";
   for (const LookResult& r : results) {
     for (const VisibleBand& b : r.bands) {
-      o << "| " << r.look.label << " | " << num(b.lo, 2) << " - " << (b.hi > 1 ? std::string("1") : num(b.hi, 2))
-        << " | " << b.big << ", " << pct(b.big > 0 ? double(b.recognisedBig) / b.big : NAN) << " | " << b.small
-        << ", " << pct(b.small > 0 ? double(b.recognisedSmall) / b.small : NAN) << " |\n";
+      o << "| " << r.look.label << " | " << num(b.lo, 2) << " - "
+        << (b.hi > 1 ? std::string("1") : num(b.hi, 2)) << " | " << b.big << ", "
+        << pct(b.big > 0 ? double(b.recognisedBig) / b.big : NAN) << " | " << b.small << ", "
+        << pct(b.small > 0 ? double(b.recognisedSmall) / b.small : NAN) << " |\n";
     }
   }
   return o.str();
@@ -350,10 +369,12 @@ std::string bandText(const std::vector<LookResult>& results) {
 
 std::string csvText(const std::vector<LookResult>& results) {
   std::ostringstream o;
-  o << "look,label,px_per_mm,clean,visible_big,visible_small,method,big_recognition,small_recognition,"
+  o << "look,label,px_per_mm,clean,visible_big,visible_small,method,big_recognition,small_"
+       "recognition,"
        "big_seen_as_small,small_seen_as_big,unmatched_detections,small_concentration_error,"
        "image_index,visible_index,index_relative_error,repose_angle_deg,true_repose_angle_deg,"
-       "ambiguous_share,warnings,origin,failure,drum_finder_failure,index_error,shuffled_index_mean,"
+       "ambiguous_share,warnings,origin,failure,drum_finder_failure,index_error,shuffled_index_"
+       "mean,"
        "shuffled_index_sd,cell_concentration_error,cell_concentration_rms,cells,"
        "subimage_concentration_error\n";
   for (const LookResult& r : results) {
@@ -361,18 +382,21 @@ std::string csvText(const std::vector<LookResult>& results) {
       const RecognitionCounts& w = s.scored.table.whole;
       o << analysis::csvText(r.look.stem) << ',' << analysis::csvText(r.look.label) << ','
         << fmt(r.look.pxPerMm()) << ',' << (r.look.clean ? 1 : 0) << ',' << r.visibleBig << ','
-        << r.visibleSmall << ',' << methodName(s.scored.method.method) << ',' << fmt(w.bigRecognition())
-        << ',' << fmt(w.smallRecognition()) << ',' << w.bigSeenAsSmall << ',' << w.smallSeenAsBig << ','
-        << w.unmatchedDetections << ',' << fmt(s.scored.table.smallConcentrationError) << ','
-        << fmt(s.scored.table.imageIndex.weightedLacey) << ',' << fmt(s.scored.table.visibleIndex.weightedLacey)
-        << ',' << fmt(s.scored.visibleIndexRelativeError) << ',' << fmt(s.angle_deg) << ','
+        << r.visibleSmall << ',' << methodName(s.scored.method.method) << ','
+        << fmt(w.bigRecognition()) << ',' << fmt(w.smallRecognition()) << ',' << w.bigSeenAsSmall
+        << ',' << w.smallSeenAsBig << ',' << w.unmatchedDetections << ','
+        << fmt(s.scored.table.smallConcentrationError) << ','
+        << fmt(s.scored.table.imageIndex.weightedLacey) << ','
+        << fmt(s.scored.table.visibleIndex.weightedLacey) << ','
+        << fmt(s.scored.visibleIndexRelativeError) << ',' << fmt(s.angle_deg) << ','
         << fmt(r.trueAngle_deg) << ',' << fmt(s.scored.method.check.ambiguousShare) << ','
-        << s.scored.method.check.warnings.size() << ',' << analysis::csvText(s.scored.method.origin) << ','
-        << analysis::csvText(s.scored.method.failure) << ',' << analysis::csvText(s.drumFinderFailure) << ','
-        << fmt(s.scored.table.visibleIndexError) << ',' << fmt(s.scored.shuffledIndexMean) << ','
-        << fmt(s.scored.shuffledIndexSd) << ',' << fmt(s.scored.cells.meanRelative) << ','
-        << fmt(s.scored.cells.rms) << ',' << s.scored.cells.cells << ','
-        << fmt(s.scored.table.subImageMeanConcentrationError) << '\n';
+        << s.scored.method.check.warnings.size() << ',' << analysis::csvText(s.scored.method.origin)
+        << ',' << analysis::csvText(s.scored.method.failure) << ','
+        << analysis::csvText(s.drumFinderFailure) << ',' << fmt(s.scored.table.visibleIndexError)
+        << ',' << fmt(s.scored.shuffledIndexMean) << ',' << fmt(s.scored.shuffledIndexSd) << ','
+        << fmt(s.scored.cells.meanRelative) << ',' << fmt(s.scored.cells.rms) << ','
+        << s.scored.cells.cells << ',' << fmt(s.scored.table.subImageMeanConcentrationError)
+        << '\n';
     }
   }
   return o.str();
@@ -438,11 +462,15 @@ int photoScenesCommand(const std::vector<std::string>& args) {
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::ostringstream md;
-  md << "# Both methods on POV-Ray scenes of a " << fmt(2000 * beds[0].drumRadius_m) << " mm drum\n\n"
-     << tableText(results) << "\n" << results.size() << " looks in " << fmt(std::round(seconds))
+  md << "# Both methods on POV-Ray scenes of a " << fmt(2000 * beds[0].drumRadius_m)
+     << " mm drum\n\n"
+     << tableText(results) << "\n"
+     << results.size() << " looks in " << fmt(std::round(seconds))
      << " s (POV-Ray included).\n\n## The index, measured three ways\n\n"
-     << indexTableText(results) << "\n## The default method against other truth rules (clean looks)\n\n"
-     << truthSweepText(results) << "\n## The default method's recognition by visible share (clean looks)\n\n"
+     << indexTableText(results)
+     << "\n## The default method against other truth rules (clean looks)\n\n"
+     << truthSweepText(results)
+     << "\n## The default method's recognition by visible share (clean looks)\n\n"
      << bandText(results);
   writeText(out / "scene_table.md", md.str());
   writeText(out / "scene_table.csv", csvText(results));

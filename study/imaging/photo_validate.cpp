@@ -93,7 +93,8 @@ void truthIndices(const PovrayPhoto& photo, const BedFrame& frame,
       ds[i] = d[order[i]];
       ss[i] = small[order[i]];
     }
-    const double m = analysis::mixingIndex(xy, ds, ss, frame.drumRadius_m, dSmallRef, mixing.grid).weightedLacey;
+    const double m =
+        analysis::mixingIndex(xy, ds, ss, frame.drumRadius_m, dSmallRef, mixing.grid).weightedLacey;
     sum += m;
     sum2 += m * m;
   }

@@ -250,7 +250,8 @@ Tile makeTile(const std::string& input, long frameIndex, const std::string& clea
   PhotoValidation annotated = t.scored.table;
   annotated.photo = t.photo.picture;
   render::writePng(validationFigure(annotated), out / (t.stem + "_annotated.png"));
-  render::writePng(cropEnlarged(t.photo.picture, annotated.calibrationX_px, annotated.calibrationY_px, 200, 120, 3),
+  render::writePng(cropEnlarged(t.photo.picture, annotated.calibrationX_px,
+                                annotated.calibrationY_px, 200, 120, 3),
                    out / (t.stem + "_crop.png"));
   return t;
 }

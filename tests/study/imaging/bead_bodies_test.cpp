@@ -1,12 +1,13 @@
 // The bead-body detector on pictures of discs at known centres and radii (disc_images.h): every
 // disc found within 0.5 px of its centre and of the right class, nothing else found.
+#include "study/imaging/bead_bodies.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
-#include "study/imaging/bead_bodies.h"
 #include "study/imaging/bead_colours.h"
 #include "tests/study/imaging/disc_images.h"
 
@@ -84,8 +85,10 @@ TEST(BeadBodies, TouchingSmallPairsOfOneColourResolved) {
       if (std::hypot(x - 480, y - 300) > 250) continue;
       const double a = (k % 4) * std::numbers::pi / 4;  // 0, 45, 90, 135 deg
       const double h = 0.98 * o.smallRadius_px;
-      discs.push_back({x - h * std::cos(a), y - h * std::sin(a), o.smallRadius_px, {170, 90, 160}, false, 1.0});
-      discs.push_back({x + h * std::cos(a), y + h * std::sin(a), o.smallRadius_px, {170, 90, 160}, false, 1.0});
+      discs.push_back(
+          {x - h * std::cos(a), y - h * std::sin(a), o.smallRadius_px, {170, 90, 160}, false, 1.0});
+      discs.push_back(
+          {x + h * std::cos(a), y + h * std::sin(a), o.smallRadius_px, {170, 90, 160}, false, 1.0});
       discs.push_back({x + 11, y + 1, o.bigRadius_px, {200, 160, 40}, true, 1.0});
     }
   }

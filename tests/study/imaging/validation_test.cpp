@@ -180,7 +180,8 @@ TEST(Validation, CellConcentrationErrorOnTheIndexGrid) {
   };
   put(500, 280, 20, 2, 20, 2);  // x = +3.5 mm, y = +3.5 mm: cell (5, 5)
   put(410, 330, 30, 3, 24, 3);  // x = -12.2 mm, y = -5.2 mm: cell (3, 4)
-  const imaging::CellConcentrationError e = imaging::cellConcentrationError(beads, detections, drum, mixing);
+  const imaging::CellConcentrationError e =
+      imaging::cellConcentrationError(beads, detections, drum, mixing);
   EXPECT_EQ(e.cells, 2);
   EXPECT_NEAR(e.meanRelative, 0.054276, 2e-6);
   EXPECT_NEAR(e.rms, 0.043128, 2e-6);
