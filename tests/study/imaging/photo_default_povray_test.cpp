@@ -91,11 +91,13 @@ TEST(PhotoDefaultPovray, DefaultOptionsAreTheBeadBodyMethod) {
   std::printf("bead-body on POV-Ray: %d big, %d small found; %d / %d visible; recognised %.2f%% / %.2f%%; %d unmatched\n",
               w.detectedBig, w.detectedSmall, w.trueBig, w.trueSmall, 100 * w.bigRecognition(),
               100 * w.smallRecognition(), w.unmatchedDetections);
-  // Measured once: 99/107 big (92.5%) and 562/1070 small (52.5%) recognised, 256 unmatched; the
-  // bounds are three binomial standard errors below (85% and 48%). This random test bed's
-  // small beads sit apart over a dark back layer, unlike a settled bed's (docs/photo_validation.md).
+  // Measured: 98/107 big (91.6%) and 646/1070 small (60.4%) recognised, 260 unmatched (before
+  // the small scale of 0.75 and the hue test of issue 28: 99/107, 562/1070, 256); the bounds are
+  // about three binomial standard errors below (85%, set at 92.5%, and 55%). This random test
+  // bed's small beads sit apart over a dark back layer, unlike a settled bed's
+  // (docs/photo_validation.md).
   EXPECT_GE(w.bigRecognition(), 0.85);
-  EXPECT_GE(w.smallRecognition(), 0.48);
+  EXPECT_GE(w.smallRecognition(), 0.55);
 }
 
 TEST(PhotoDefaultPovray, BrightSpotDefaultsFindTheDrumAndBothClasses) {
