@@ -267,6 +267,18 @@ Finding findingSpeedTrend(const Judge& j) {
                    !outcomes.empty(), combine(outcomes), ev);
 }
 
+// ln(rpm) and ln(value) over a group's runs whose value is positive: a power law's exponent is
+// the slope of one on the other.
+void logLogPoints(const std::vector<const CaseSummary*>& g, double RunSummary::*value, std::vector<double>& x,
+                  std::vector<double>& y) {
+  for (auto* c : g)
+    for (const RunSummary* r : c->runs)
+      if (r->*value > 0) {
+        x.push_back(std::log(c->paperRpm));
+        y.push_back(std::log(r->*value));
+      }
+}
+
 // Figs. 11-12: in the rolling and cascading regimes the active layer's granular temperature
 // rises with the speed. The slope of ln T on ln(rpm) per volume ratio, as the speed trend of M.
 Finding findingTemperatureTrend(const Judge& j) {
@@ -275,12 +287,7 @@ Finding findingTemperatureTrend(const Judge& j) {
   const auto groups = j.groupsIn(false, flowing, 3);
   for (const auto& g : groups) {
     std::vector<double> x, y;
-    for (auto* c : g)
-      for (const RunSummary* r : c->runs)
-        if (r->activeLayerTemperature_m2ps2 > 0) {
-          x.push_back(std::log(c->paperRpm));
-          y.push_back(std::log(r->activeLayerTemperature_m2ps2));
-        }
+    logLogPoints(g, &RunSummary::activeLayerTemperature_m2ps2, x, y);
     // A run's mean temperature has no window error of its own: one bed leaves it unresolved.
     const Interval s = j.slope(x, y, kNaNReport);
     const Interval family = j.slope(x, y, kNaNReport, holmLevel(groups.size()));
@@ -430,12 +437,7 @@ Finding findingShearRateTrend(const Judge& j) {
   const auto groups = j.groupsIn(false, flowing, 3);
   for (const auto& g : groups) {
     std::vector<double> x, y;
-    for (auto* c : g)
-      for (const RunSummary* r : c->runs)
-        if (r->activeLayerShearRate_1ps > 0) {
-          x.push_back(std::log(c->paperRpm));
-          y.push_back(std::log(r->activeLayerShearRate_1ps));
-        }
+    logLogPoints(g, &RunSummary::activeLayerShearRate_1ps, x, y);
     // A run's shear rate has no window error of its own: one bed leaves it unresolved.
     const Interval s = j.slope(x, y, kNaNReport, 0.90);
     outcomes.push_back(aboutConstant(s, j.slope(x, y, kNaNReport, holmLevel(groups.size(), 0.10))));
