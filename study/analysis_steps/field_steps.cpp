@@ -4,7 +4,6 @@
 // without velocities gets empty fields.
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -146,10 +145,7 @@ class ProfileStep : public AnalysisStep {
     p.activeLayerThickness_m = h5::readDoubleAttribute(g.id(), "active_layer_thickness_m");
     p.activeLayerTemperature_m2ps2 =
         h5::readDoubleAttribute(g.id(), "active_layer_temperature_m2ps2");
-    // An analysis.h5 written before the shear rate was measured reads NaN (analyze again).
-    p.activeLayerShearRate_1ps = h5::hasAttribute(g.id(), "active_layer_shear_rate_1ps")
-                                     ? h5::readDoubleAttribute(g.id(), "active_layer_shear_rate_1ps")
-                                     : std::numeric_limits<double>::quiet_NaN();
+    p.activeLayerShearRate_1ps = optionalAttribute(g.id(), "active_layer_shear_rate_1ps");  // NaN: older file
     out.summary.activeLayerThickness_m = p.activeLayerThickness_m;
     out.summary.activeLayerTemperature_m2ps2 = p.activeLayerTemperature_m2ps2;
     out.summary.activeLayerShearRate_1ps = p.activeLayerShearRate_1ps;

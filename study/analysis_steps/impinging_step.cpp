@@ -27,13 +27,13 @@ class ImpingingStep : public AnalysisStep {
   }
 
   void read(hid_t root, RunAnalysis& out) const override {
-    const bool has = h5::exists(root, "impinging");  // analysis.h5 from before the measure: undefined
-    auto attribute = [&](const char* name) {
-      return has ? h5::readDoubleAttribute(h5::openGroup(root, "impinging").id(), name) : kNaN;
-    };
-    out.summary.impingingAreaFraction = attribute("area_fraction");
-    out.summary.impingingRelativeDensity = attribute("relative_density");
-    out.summary.hottestTemperatureContrast = attribute("hottest_contrast");
+    an::RunSummary& s = out.summary;
+    s.impingingAreaFraction = s.impingingRelativeDensity = s.hottestTemperatureContrast = kNaN;
+    if (!h5::exists(root, "impinging")) return;  // analysis.h5 from before the measure: undefined
+    h5::Handle g = h5::openGroup(root, "impinging");
+    s.impingingAreaFraction = h5::readDoubleAttribute(g.id(), "area_fraction");
+    s.impingingRelativeDensity = h5::readDoubleAttribute(g.id(), "relative_density");
+    s.hottestTemperatureContrast = h5::readDoubleAttribute(g.id(), "hottest_contrast");
   }
 
  private:
