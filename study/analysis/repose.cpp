@@ -87,6 +87,13 @@ ReposeParams reposeParamsForDrum(double drumRadius_m) {
   return p;
 }
 
+ReposeParams reposeParamsForFrontLayer(double drumRadius_m, double bigDiameter_m) {
+  detail::requirePositive("reposeParamsForFrontLayer", "bigDiameter_m", bigDiameter_m);
+  ReposeParams p = reposeParamsForDrum(drumRadius_m);
+  p.maxGap_m = 2 * bigDiameter_m;
+  return p;
+}
+
 ReposeResult reposeAngle(std::span<const Eigen::Vector2d> xy, std::span<const double> diameter_m,
                          double drumRadius_m, const ReposeParams& params) {
   constexpr const char* where = "reposeAngle";

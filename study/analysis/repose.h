@@ -17,8 +17,8 @@
 //     by the drum circle (first pass: |u| <= centralFraction * R / 2, with theta = 0).
 //  3. theta += atan(b); repeat until |atan b| < 1e-7 rad or `iterations` passes.
 // The one ruler of the repose angle: the simulation's frames (analysis) and a photo's detected
-// beads (study/imaging/photo_surface.h) are both measured by reposeAngle with
-// reposeParamsForDrum.
+// beads (study/imaging/photo_surface.h) are both measured by reposeAngle, a frame with
+// reposeParamsForDrum and a photo's one visible layer with reposeParamsForFrontLayer.
 #pragma once
 
 #include <span>
@@ -51,6 +51,19 @@ struct ReposeResult {
 
 // The parameters the analysis uses in a drum of radius R: columns R/25 wide, 1 to 4 mm.
 ReposeParams reposeParamsForDrum(double drumRadius_m);
+
+// The same ruler for the beads of the front layer only, as a photo shows them (the detections
+// of study/imaging/photo_surface.h): reposeParamsForDrum's columns and fit, and a bead counts as
+// airborne only when it lies more than two big diameters above the next one below it. A
+// frame's beads over the whole drum length fill a column densely; one layer of them leaves
+// gaps up to about a big diameter, and a detector that misses one bead (a small one between two
+// big ones: 1.8 + 0.85 mm) makes them that much wider, so the frame's 2 mm would read beads
+// resting on the bed as airborne and the surface a few beads too low. Two big diameters allow
+// one missed bead of either size. Measured by the bead-body method on the 15 looks of
+// docs/photo_validation.md: with the frame's 2 mm (1.1 big diameters) the ring lamp's picture
+// read 3.8 deg off and the noisy and JPEG ones 1.0-1.2 deg; 1.5 big diameters 1.2 deg off under
+// the ring and 7.8 deg on the gray look; 1.75 0.8 deg; 2 to 4 every look within 0.36 deg.
+ReposeParams reposeParamsForFrontLayer(double drumRadius_m, double bigDiameter_m);
 
 // xy: bead centres on the cross-section; diameter_m: bead diameters. Throws std::invalid_argument
 // for mismatched sizes or parameters out of range.

@@ -13,7 +13,8 @@ analysis::ReposeResult photoFreeSurface(std::span<const Detection> detections,
     diameter.push_back(d.beadClass == BeadClass::Small ? mixing.smallDiameter_m : mixing.bigDiameter_m);
   }
   return analysis::reposeAngle(xy, diameter, mixing.drumRadius_m,
-                               analysis::reposeParamsForDrum(mixing.drumRadius_m));
+                               analysis::reposeParamsForFrontLayer(mixing.drumRadius_m,
+                                                                   mixing.bigDiameter_m));
 }
 
 }  // namespace drumseg::imaging

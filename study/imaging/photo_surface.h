@@ -1,6 +1,7 @@
 // The free surface and the dynamic angle of repose from a photo, by the simulation's own ruler
 // (study/analysis/repose.h: columns along the surface, the highest bead of each that is not
-// airborne, a line fitted over the central part of the chord, reposeParamsForDrum): the detected
+// airborne, a line fitted over the central part of the chord; reposeParamsForFrontLayer, the
+// frame's parameters with the airborne gap of a single visible layer): the detected
 // beads, at their positions on the drum cross-section (detectionsToMetres) with the nominal
 // diameters of their classes, are the beads it measures. A photo and a run frame are then
 // compared on one definition, and a photo can calibrate a run's friction on the angle.
