@@ -44,7 +44,15 @@ add_test(NAME Setup.DepsParaviewConflict COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR
 add_test(NAME Slurm.SubmitCancelResubmitMatchesMake
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_e2e_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(Slurm.SubmitCancelResubmitMatchesMake PROPERTIES TIMEOUT 2400 LABELS slurm
+  RESOURCE_LOCK single_node_slurm
   DEPENDS EndToEnd.CiStudyGivesRunsAnalysesFiguresAndThePapersTrends)
+
+# drumseg calibrate --slurm against the same single-node Slurm: a cancelled run task does not
+# leave the calibration waiting (tests/slurm/calibrate_slurm_test.sh).
+add_test(NAME Slurm.CalibrateSurvivesACancelledRunTask
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/calibrate_slurm_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(Slurm.CalibrateSurvivesACancelledRunTask PROPERTIES TIMEOUT 1800 LABELS slurm
+  RESOURCE_LOCK single_node_slurm)
 
 # drumseg calibrate: the calibration file's errors and the interval maths (fast), and the known-
 # answer calibration that runs the drumseg command on a small drum (label slow: `make test-slow`).

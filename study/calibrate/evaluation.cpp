@@ -5,7 +5,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -85,14 +87,44 @@ bool allAccountedFor(const StudySpec& st, const fs::path& d) {
   return true;
 }
 
-// drumseg submit --slurm, then wait until every run has its analysis or failed.
+// The analyses of the runs that have a run.h5 and no analysis.h5, made here (each is minutes
+// at most; the runs are what the cluster is for).
+void analyseFinishedRuns(const StudySpec& st, const fs::path& d, int jobs) {
+  const fs::path dir = fs::absolute(d).lexically_normal();  // as study.mk names its targets
+  std::string targets;
+  for (const RunSpec& r : st.runs)
+    if (fs::exists(dir / "runs" / r.id / "run.h5") && !fs::exists(dir / "runs" / r.id / "analysis.h5"))
+      targets.append(" ").append(quoted((dir / "runs" / r.id / "analysis.h5").string()));
+  if (targets.empty()) return;
+  const std::string cmd = "make -k -j" + std::to_string(jobs) + " -f " + quoted((dir / "study.mk").string()) + targets +
+                          " >> " + quoted((dir / "make.log").string()) + " 2>&1";
+  std::system(cmd.c_str());  // an analysis that fails leaves its run out of the measurement
+}
+
+// drumseg submit --slurm, then wait until every run has its analysis or failed. The analyses
+// are the figures job's, which waits for every run task (afterok): a run that fails, or leaves
+// the queue unfinished (time limit, cancelled), cancels it and would leave the finished runs
+// unanalysed. So once the queue holds none of the evaluation's jobs, the runs that finished are
+// analysed here, and the measurement takes the replicates there are. While squeue cannot be
+// read the wait goes on, said once.
 void runWithSlurm(const fs::path& d, const Execution& ex) {
   std::vector<std::string> args = {(d / "study.yaml").string(), "--slurm", "--out", d.string(), "--no-calibrate"};
   args.insert(args.end(), ex.submitFlags.begin(), ex.submitFlags.end());
   if (submitCommand(args) != 0) throw std::runtime_error("drumseg submit failed for " + d.string());
   const StudySpec st = loadStudy((d / "study.yaml").string());
-  while (!allAccountedFor(st, d))
+  bool toldUnreachable = false;
+  while (!allAccountedFor(st, d)) {
+    const std::optional<int> queued = queuedSlurmJobs(d);
+    if (queued == 0) {
+      analyseFinishedRuns(st, d, ex.jobs);
+      return;
+    }
+    if (!queued && !toldUnreachable) {
+      std::cerr << "drumseg calibrate: squeue cannot be read; waiting for " << d.string() << "'s runs\n";
+      toldUnreachable = true;
+    }
     std::this_thread::sleep_for(std::chrono::duration<double>(ex.pollSeconds));
+  }
 }
 
 Measurement measure(const StudySpec& st, const fs::path& d, const Target& t, std::vector<std::string>& missing) {

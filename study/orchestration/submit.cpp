@@ -399,4 +399,14 @@ SlurmView addSlurmJobs(std::vector<RunState>& states, const fs::path& outDir) {
   return view;
 }
 
+std::optional<int> queuedSlurmJobs(const fs::path& outDir) {
+  const std::vector<sl::LedgerEntry> ledger = sl::readLedger(outDir / "slurm" / "jobs.tsv");
+  if (ledger.empty()) return 0;
+  if (!onPath("squeue")) return std::nullopt;
+  const CommandResult q = runCommand({"squeue", "-h", "-r", "-o", "%i %T"});
+  if (q.exitCode != 0) return std::nullopt;
+  const sl::ActiveJobs a = sl::activeJobs(ledger, sl::parseSqueue(q.output));
+  return static_cast<int>(a.runJob.size() + a.kindJob.size());
+}
+
 }  // namespace drumseg::study

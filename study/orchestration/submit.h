@@ -5,6 +5,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,5 +27,10 @@ struct SlurmView {
   std::string why;
 };
 SlurmView addSlurmJobs(std::vector<RunState>& states, const std::filesystem::path& outDir);
+
+// How many jobs of DIR's ledger (DIR/slurm/jobs.tsv: its beds job, run tasks and figures job)
+// the queue still holds, pending or running: 0 without a ledger (never submitted); nullopt when
+// squeue is missing or fails.
+std::optional<int> queuedSlurmJobs(const std::filesystem::path& outDir);
 
 }  // namespace drumseg::study

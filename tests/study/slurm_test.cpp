@@ -233,6 +233,20 @@ TEST_F(Resubmission, SubmitsOnlyWhatIsUnfinishedAndNotQueued) {
   EXPECT_EQ(sbatchCalls().size(), 5u);
 }
 
+// What drumseg calibrate waits on: the jobs of the folder's ledger the queue still holds.
+TEST_F(Resubmission, QueuedJobsCountTheLedgersJobsStillInTheQueue) {
+  EXPECT_EQ(queuedSlurmJobs(out_), 0);  // never submitted: no ledger, nothing to wait for
+  ASSERT_EQ(submit(), 0);               // beds 100, runs 101_0..3, figures 102
+  writeText((bin_ / "queue").string(), "101_0 RUNNING\n101_[2-3] PENDING\n102 PENDING\n7 RUNNING\n");
+  EXPECT_EQ(queuedSlurmJobs(out_), 4);  // three run tasks and the figures job; job 7 is not ours
+  writeText((bin_ / "queue").string(), "101_3 COMPLETING\n");
+  EXPECT_EQ(queuedSlurmJobs(out_), 1);
+  writeText((bin_ / "queue").string(), "");
+  EXPECT_EQ(queuedSlurmJobs(out_), 0);  // a failed run's figures job gone with it: stop waiting
+  writeText((bin_ / "squeue").string(), "#!/bin/sh\necho 'slurm_load_jobs error: Unable to contact slurm controller' >&2\nexit 1\n");
+  EXPECT_EQ(queuedSlurmJobs(out_), std::nullopt);
+}
+
 TEST_F(Resubmission, CompleteStudySubmitsNothing) {
   ASSERT_EQ(submit({"--dry-run"}), 0);  // plans the folder; a dry run submits nothing
   EXPECT_TRUE(sbatchCalls().empty());
