@@ -23,12 +23,16 @@ t1=$(date +%s)
 echo "fuzz: build-fuzz built in $((t1 - t0)) s"
 
 # True when the sanitizer report on stdin is a crash in libhdf5's own code: its first frame past
-# the sanitizer is in libhdf5 and no frame of ours allocated or freed the memory.
+# the sanitizer is in libhdf5 and no frame of ours allocated or freed the memory. The sanitizer's
+# frames: its named entry points, and any frame in the fuzz binary without a source line (the
+# statically linked ASan/libFuzzer runtime, e.g. ASan's strdup interceptor, printed as
+# "in strdup (build-fuzz/fuzz/fuzz_runh5+0x...)"; our code is built with -g and prints file:line).
 hdf5_own_crash() {
   awk '/==[0-9]+==ERROR|runtime error:/ { seen = 1 }
        seen && /(allocated|freed) by thread/ { where = 1 }
        seen && where && /drumseg::/ { ours = 1 }
-       seen && first == "" && /^ +#[0-9]+ 0x/ && !/__interceptor_|__asan|__sanitizer|libclang_rt/ { first = $0 }
+       seen && first == "" && /^ +#[0-9]+ 0x/ && !/__interceptor_|__asan|__sanitizer|libclang_rt/ &&
+         !/\(.*\/fuzz_[a-z0-9_]+\+0x[0-9a-f]+\)/ { first = $0 }
        END { exit !(seen && first ~ /libhdf5/ && !ours) }'
 }
 
