@@ -75,10 +75,13 @@ bool upToDate(const fs::path& d) {
   return std::system(q.c_str()) == 0;
 }
 
-void runWithMake(const fs::path& d, int jobs) {
-  const std::string cmd = "make -k -j" + std::to_string(jobs) + " -f " + quoted((d / "study.mk").string()) +
-                          " analysis >> " + quoted((d / "make.log").string()) + " 2>&1";
-  std::system(cmd.c_str());  // failed runs are found below, by their missing analyses
+// make -k -jN of `targets` (a study.mk target, or file paths as study.mk names them), its output
+// appended to the evaluation's make.log. Failed runs are found afterwards, by their missing
+// analyses.
+void runMake(const fs::path& d, int jobs, const std::string& targets) {
+  const std::string cmd = "make -k -j" + std::to_string(jobs) + " -f " + quoted((d / "study.mk").string()) + " " +
+                          targets + " >> " + quoted((d / "make.log").string()) + " 2>&1";
+  std::system(cmd.c_str());
 }
 
 bool allAccountedFor(const StudySpec& st, const fs::path& d) {
@@ -95,10 +98,7 @@ void analyseFinishedRuns(const StudySpec& st, const fs::path& d, int jobs) {
   for (const RunSpec& r : st.runs)
     if (fs::exists(dir / "runs" / r.id / "run.h5") && !fs::exists(dir / "runs" / r.id / "analysis.h5"))
       targets.append(" ").append(quoted((dir / "runs" / r.id / "analysis.h5").string()));
-  if (targets.empty()) return;
-  const std::string cmd = "make -k -j" + std::to_string(jobs) + " -f " + quoted((dir / "study.mk").string()) + targets +
-                          " >> " + quoted((dir / "make.log").string()) + " 2>&1";
-  std::system(cmd.c_str());  // an analysis that fails leaves its run out of the measurement
+  if (!targets.empty()) runMake(dir, jobs, targets);  // a failed analysis leaves its run out
 }
 
 // drumseg submit --slurm, then wait until every run has its analysis or failed. The analyses
@@ -229,7 +229,7 @@ Evaluation evaluate(const CalibSpec& c, const std::vector<double>& pIn, const fs
   e.reused = fs::exists(wallFile) && upToDate(d);
   if (!e.reused) {
     if (ex.slurm) runWithSlurm(d, ex);
-    else runWithMake(d, ex.jobs);
+    else runMake(d, ex.jobs, "analysis");
   }
   const StudySpec st = loadStudy((d / "study.yaml").string());
   std::vector<std::string> missing;

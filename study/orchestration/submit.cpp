@@ -62,6 +62,9 @@ CommandResult runCommand(const std::vector<std::string>& argv) {
   return r;
 }
 
+// squeue's list of every job and array task, one "12_3 RUNNING" line each (sl::parseSqueue).
+CommandResult listQueue() { return runCommand({"squeue", "-h", "-r", "-o", "%i %T"}); }
+
 bool onPath(const std::string& program) {
   const char* path = std::getenv("PATH");
   std::stringstream ss(path ? path : "");
@@ -226,7 +229,7 @@ int submitCommand(const std::vector<std::string>& in) {
   // What the queue already holds of this study.
   const std::vector<sl::LedgerEntry> ledger = sl::readLedger(p.slurmDir / "jobs.tsv");
   if (!ledger.empty() && onPath("squeue")) {
-    const CommandResult q = runCommand({"squeue", "-h", "-r", "-o", "%i %T"});
+    const CommandResult q = listQueue();
     if (q.exitCode != 0) throw StudyError("drumseg submit: squeue failed, so what is queued is unknown: " + q.output);
     p.active = sl::activeJobs(ledger, sl::parseSqueue(q.output));
   }
@@ -380,7 +383,7 @@ SlurmView addSlurmJobs(std::vector<RunState>& states, const fs::path& outDir) {
     label([](const std::string&) { return std::string(" (squeue not found)"); });
     return view;
   }
-  const CommandResult q = runCommand({"squeue", "-h", "-r", "-o", "%i %T"});
+  const CommandResult q = listQueue();
   if (q.exitCode != 0) {
     view.reachable = false;
     view.why = q.output.empty() ? "squeue exited with code " + std::to_string(q.exitCode) : q.output;
@@ -403,7 +406,7 @@ std::optional<int> queuedSlurmJobs(const fs::path& outDir) {
   const std::vector<sl::LedgerEntry> ledger = sl::readLedger(outDir / "slurm" / "jobs.tsv");
   if (ledger.empty()) return 0;
   if (!onPath("squeue")) return std::nullopt;
-  const CommandResult q = runCommand({"squeue", "-h", "-r", "-o", "%i %T"});
+  const CommandResult q = listQueue();
   if (q.exitCode != 0) return std::nullopt;
   const sl::ActiveJobs a = sl::activeJobs(ledger, sl::parseSqueue(q.output));
   return static_cast<int>(a.runJob.size() + a.kindJob.size());
